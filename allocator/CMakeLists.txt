@@ -1,0 +1,9 @@
+# roundup_allocator: escape-mode recognition, capacities, slots, exact
+# assignment, fusion. Pure C++ (Eigen), no DDS include.
+add_library(roundup_allocator STATIC
+  src/assignment.cpp
+  src/allocation.cpp
+  src/fusion.cpp)
+target_include_directories(roundup_allocator PUBLIC include)
+target_link_libraries(roundup_allocator PUBLIC roundup_common)
+roundup_warnings(roundup_allocator)

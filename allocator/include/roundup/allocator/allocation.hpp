@@ -1,0 +1,104 @@
+// Target allocation of the main paper, sections 3.2-3.3: escape-mode
+// recognition (15)-(16), capacities (25), ring slots and the exact min-cost
+// assignment (23)-(26). Pure C++, no DDS.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "roundup/common/geometry.hpp"
+#include "roundup/common/params.hpp"
+
+namespace roundup::allocator {
+
+/// A fused target track (what a mission UAV believes about one target).
+struct TargetTrack {
+  int id = 0;
+  Vec2 position{0, 0};   ///< m, at stamp_tick
+  Vec2 velocity{0, 0};   ///< m/s
+  int64_t stamp_tick = 0;
+  int observer_id = 0;   ///< mission UAV whose observation won the fusion
+};
+
+/// A pursuer as the allocation sees it.
+struct PursuerState {
+  int id = 0;
+  Vec2 position{0, 0};
+  int previous_target = -1;  ///< target id it rounded up last period, -1 = none
+};
+
+struct Cluster {
+  std::vector<int> target_ids;  ///< ascending
+  Vec2 centre{0, 0};            ///< predicted centre, m
+  double spread = 0;            ///< m, largest distance of a target from the centre
+  double ring_radius = 0;       ///< m, r_enc + spread
+  int capacity = 0;             ///< pursuers given to it
+  int key() const { return target_ids.empty() ? -1 : target_ids.front(); }
+};
+
+struct Assignment {
+  int pursuer_id = 0;
+  int target_id = -1;     ///< the target of its cluster nearest to its slot (-1 = none)
+  int cluster = -1;       ///< index into Allocation::clusters
+  int slot = -1;          ///< slot index on the cluster's ring
+  Vec2 slot_position{0, 0};
+  double cost = 0;        ///< its entry of the assignment cost (distance + hysteresis), m
+};
+
+struct Allocation {
+  EscapeMode mode = EscapeMode::Dispersed;
+  std::vector<Cluster> clusters;        ///< ordered by key (smallest target id)
+  std::vector<Assignment> assignments;  ///< one per pursuer, ascending pursuer id
+  double total_cost = 0;
+  /// FNV-1a digest of the assignments (pursuer -> cluster key, slot).
+  uint64_t digest() const;
+  const Assignment* find(int pursuer_id) const;
+};
+
+/// Single-linkage clustering of targets with threshold r_form (15)-(16).
+/// Returns groups of indices into `targets`, each ascending, groups ordered by
+/// their smallest target id. Deterministic.
+std::vector<std::vector<int>> cluster_targets(const std::vector<TargetTrack>& targets,
+                                              double r_form);
+
+/// all singletons = dispersed, one cluster = formation, otherwise group.
+/// (A single target is "dispersed".)
+EscapeMode classify(const std::vector<std::vector<int>>& groups);
+
+/// Pursuers per cluster (25): k * m_c each; extra pursuers go one at a time
+/// to the cluster with the most targets per pursuer (ties: smaller index);
+/// when n < k * sum(m_c), see allocation.cpp for the documented policy.
+/// `distance_rank[c]` orders clusters by how soon they can be captured
+/// (smaller = sooner).
+std::vector<int> capacities(const std::vector<int>& cluster_sizes, int n_pursuers, int k,
+                            const std::vector<double>& distance_rank);
+
+/// Exact rectangular linear assignment (Jonker-Volgenant / shortest
+/// augmenting path). cost is rows x cols; entries may be +infinity
+/// (infeasible pair). If rows <= cols every row gets a distinct column;
+/// otherwise every column gets a distinct row and some rows get -1.
+/// Returns the column of each row (-1 = unassigned). Throws
+/// std::invalid_argument on NaN, and std::runtime_error if no feasible
+/// complete assignment exists.
+std::vector<int> solve_assignment(const Eigen::MatrixXd& cost);
+
+/// Method `hungarian`: clusters, capacities, ring slots around each
+/// cluster's predicted centre (lookahead seconds ahead), exact min-cost
+/// assignment with `hysteresis` metres added for leaving the previous target.
+Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
+                              const std::vector<TargetTrack>& targets, int64_t now_tick,
+                              double dt, const AllocationParams& ap, const ArenaParams& arena);
+
+/// Method `greedy` (the paper's "traditional" method): each pursuer takes its
+/// nearest target, no capacity, no coordination; its goal is the point at
+/// r_enc from that target on the side it comes from.
+Allocation allocate_greedy(const std::vector<PursuerState>& pursuers,
+                           const std::vector<TargetTrack>& targets, int64_t now_tick, double dt,
+                           const AllocationParams& ap, const ArenaParams& arena);
+
+/// Brute force over all assignments (small instances only, for tests).
+double brute_force_min_cost(const Eigen::MatrixXd& cost);
+
+}  // namespace roundup::allocator

@@ -1,0 +1,114 @@
+// Plain C++ mirrors of the IDL messages (idl/roundup.idl), used by the cores
+// so that world, agent and target logic never include DDS. The DDS layer
+// (common/include/roundup/common/dds_convert.hpp) converts between the two.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "roundup/common/geometry.hpp"
+
+namespace roundup {
+
+enum class Role : uint8_t { Mission = 0, Target = 1 };
+
+struct RosterEntry {
+  int uav_id = 0;
+  Role role = Role::Mission;
+};
+
+/// One sensed UAV (mission or target), noisy.
+struct Detection {
+  int uav_id = 0;
+  Vec2 position{0, 0};  ///< m
+  Vec2 velocity{0, 0};  ///< m/s
+};
+
+/// One sensed obstacle, noisy centre.
+struct ObstacleDetection {
+  int obstacle_id = 0;
+  Vec2 position{0, 0};  ///< m
+  Vec2 velocity{0, 0};  ///< m/s
+  double radius = 0.0;  ///< m
+  bool dynamic = false;
+};
+
+/// One UAV's sensor frame for one tick: what it alone can know.
+struct SensorFrame {
+  int uav_id = 0;
+  int64_t tick = 0;
+  int64_t sim_time_ns = 0;
+  Vec2 position{0, 0};  ///< own position, noisy, m
+  double heading = 0;   ///< own heading, noisy, rad
+  double speed = 0;     ///< own speed, m/s
+  std::vector<Detection> targets;  ///< target UAVs within sensing range (never itself)
+  std::vector<Detection> uavs;     ///< mission UAVs within sensing range (never itself)
+  std::vector<ObstacleDetection> obstacles;  ///< obstacles whose surface is within range
+};
+
+/// (v, omega) for one tick. tick = -1 is the start-up hello.
+struct Command {
+  int uav_id = 0;
+  int64_t tick = 0;
+  double v = 0;      ///< m/s
+  double omega = 0;  ///< rad/s
+};
+
+struct TargetObservation {
+  int target_id = 0;
+  int64_t stamp_tick = 0;  ///< tick at which it was sensed
+  Vec2 position{0, 0};
+  Vec2 velocity{0, 0};
+};
+
+/// What one mission UAV perceives itself at a tick (not its fused picture).
+struct Perception {
+  int uav_id = 0;
+  int64_t tick = 0;
+  Vec2 position{0, 0};
+  double heading = 0;
+  std::vector<TargetObservation> targets;
+};
+
+/// One mission UAV's allocation at a tick.
+struct Claim {
+  int uav_id = 0;
+  int64_t tick = 0;
+  uint32_t version = 0;
+  uint64_t input_digest = 0;
+  uint64_t allocation_digest = 0;
+  int target_id = -1;
+  int cluster = -1;
+  int slot = -1;
+  Vec2 slot_position{0, 0};
+  double cost = 0;
+  uint8_t escape_mode = 0;
+};
+
+struct TargetStatus {
+  int target_id = 0;
+  bool captured = false;
+  bool landed = false;
+  int64_t captured_tick = -1;
+};
+
+enum class MissionState : uint8_t { Waiting = 0, Running = 1, Succeeded = 2, Failed = 3 };
+
+struct Status {
+  int64_t tick = 0;
+  MissionState state = MissionState::Waiting;
+  std::vector<TargetStatus> targets;
+  std::string reason;
+};
+
+/// A run event; `detail` is a JSON object text.
+struct Event {
+  int64_t tick = 0;
+  int64_t sim_time_ns = 0;
+  std::string kind;  ///< capture, capture_lost, collision, uav_lost, uav_joined, ...
+  int uav_id = -1;
+  std::string detail = "{}";
+};
+
+}  // namespace roundup

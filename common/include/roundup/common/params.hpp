@@ -1,0 +1,162 @@
+// Every parameter of a run, with the defaults of DESIGN.md ("Defaults").
+// One struct per YAML section; the YAML path of a field is section.field
+// (for instance `uav.v_max`, `control.mu1`). Units are in the comments.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace roundup {
+
+enum class ClockMode { Lockstep, Realtime };
+enum class Method { Hungarian, Greedy };
+enum class OnCapture { Hold, Land };
+enum class EscapeMode { Dispersed = 0, Formation = 1, Group = 2 };
+
+const char* to_string(ClockMode m);
+const char* to_string(Method m);
+const char* to_string(OnCapture m);
+const char* to_string(EscapeMode m);
+
+struct ArenaParams {
+  double width = 200.0;   ///< metres
+  double height = 200.0;  ///< metres
+};
+
+struct TimeParams {
+  double dt = 0.1;       ///< s, one tick
+  double t_max = 60.0;   ///< s, mission deadline
+  double t_hold = 2.0;   ///< s, a capture must hold this long
+};
+
+struct MissionParams {
+  OnCapture on_capture = OnCapture::Hold;
+  double capture_radius = 25.0;  ///< m, R_capture
+  int min_pursuers = 3;          ///< mission UAVs needed around a target
+};
+
+struct StartParams {
+  double min = 20.0;        ///< m, starts are uniform in [min,max]^2
+  double max = 180.0;       ///< m
+  double clearance = 5.0;   ///< m, free space around every start
+};
+
+struct UavParams {
+  int count = 9;
+  double v_max = 10.0;          ///< m/s
+  double r_min = 5.0;           ///< m, minimum turn radius: |omega| <= v / r_min
+  double radius = 1.0;          ///< m, body radius for collisions
+  double sensing_range = 60.0;  ///< m, targets and UAVs
+  double d_max = 20.0;          ///< m, obstacle sensing limit D_max of (14)
+};
+
+struct TargetParams {
+  int count = 3;
+  double v_max = 6.0;           ///< m/s
+  double r_min = 3.0;           ///< m
+  double radius = 1.0;          ///< m
+  double sensing_range = 40.0;  ///< m, sensing of pursuers, targets, obstacles
+  EscapeMode escape = EscapeMode::Dispersed;
+  /// group escape: sizes of the sub-groups in id order (sum = count);
+  /// empty = {count-1, 1}
+  std::vector<int> groups;
+  double formation_spacing = 8.0;  ///< m, distance between neighbours in a formation
+  /// formation / group escape heading in degrees; NaN-free: a value outside
+  /// [-360, 360] means "drawn from the seed"
+  double heading_deg = 1000.0;
+  double k_flee = 60.0;       ///< gain of the repulsion from sensed pursuers
+  double k_escape = 4.0;      ///< m/s, magnitude of the escape heading term
+  double k_cohesion = 0.5;    ///< 1/s, cohesion towards the formation slot
+  double k_separation = 30.0; ///< gain of the repulsion from other targets (dispersed)
+  double beta = 40.0;         ///< obstacle repulsion gain (14) for targets
+  double wall_range = 15.0;   ///< m, wall repulsion starts this far from a wall
+  double k_wall = 40.0;       ///< wall repulsion gain
+};
+
+struct ObstacleParams {
+  int static_count = 5;
+  double static_radius = 10.0;    ///< m
+  int dynamic_count = 10;
+  double dynamic_radius = 5.0;    ///< m
+  double dynamic_v_lo = -1.0;     ///< m/s, velocity components ~ U(lo, hi)
+  double dynamic_v_hi = 2.0;      ///< m/s
+  double redraw_period = 2.0;     ///< s
+};
+
+struct NoiseParams {
+  double heading_sigma_deg = 3.0;  ///< deg, perturbation theta_dis of (2), per tick
+  double position_sigma = 1.0;     ///< m, sensed positions
+  double velocity_sigma = 0.5;     ///< m/s, sensed velocities
+};
+
+/// Mission-UAV control law (section 3.1 of the main paper, Chang, Cao).
+struct ControlParams {
+  double k_att = 1.0;        ///< 1/s, slot attraction (8)
+  double mu1 = 0.6;          ///< nearest-neighbour gain (12)
+  double mu2 = 0.05;         ///< farthest-neighbour gain (13)
+  double r1 = 4.0;           ///< m, repulsion region boundary R1
+  double r2 = 10.0;          ///< m, equilibrium region boundary R2
+  double r3 = 40.0;          ///< m, attraction region boundary R3
+  double beta = 60.0;        ///< obstacle repulsion gain (14)
+  double w1 = 1.0;           ///< swarm term weights (18)
+  double w2 = 1.0;
+  double w3 = 1.0;
+  double k_swarm = 0.02;     ///< 1/s, scale of the swarm term (18)
+  double k_rot = 0.8;        ///< rotational field gain (Chang (28)-(29)), dimensionless
+  double wall_range = 5.0;   ///< m, wall repulsion starts this far from a wall
+  double k_wall = 40.0;      ///< wall repulsion gain (same form as (14))
+  double brake_accel = 6.0;  ///< m/s^2, a of the safe-braking curve (Cao (35))
+  double brake_gain = 1.5;   ///< 1/s, p of the safe-braking curve
+  double brake_margin = 1.0; ///< m, clearance kept beyond the bodies' radii
+  double k_heading = 3.0;    ///< 1/s, heading-error gain for omega
+  double v_turn_min = 2.0;   ///< m/s, speed kept while turning so omega is possible
+  bool smoothing = false;    ///< Bezier smoothing of the reference heading (online)
+};
+
+/// Allocation (section 3.2-3.3 of the main paper).
+struct AllocationParams {
+  int k = 3;                 ///< pursuers per target (25)
+  double r_form = 20.0;      ///< m, clustering threshold R_form (15)-(16)
+  double r_enc = 10.0;       ///< m, ring radius around a cluster (plus its spread)
+  int period_ticks = 1;      ///< allocation period, ticks
+  double hysteresis = 15.0;  ///< m, cost added for leaving the previous target
+  double lookahead = 1.0;    ///< s, targets are predicted this far ahead
+  double slot_margin = 3.0;  ///< m, slots are kept this far inside the walls
+  double track_timeout = 5.0;///< s, an unseen target's fused track is dropped after this
+};
+
+/// Process and transport settings (wall-clock, not simulation time).
+struct RuntimeParams {
+  double tick_deadline = 2.0;    ///< s, lockstep: a UAV silent this long is declared lost
+  double peer_wait = 0.5;        ///< s, lockstep: longest wait for a peer's previous-tick messages
+  double startup_timeout = 30.0; ///< s, longest wait for every process to discover its peers
+  double lost_remove_after = 5.0;///< s (sim), a lost UAV hovers this long, then is removed
+};
+
+struct Params {
+  std::string name = "unnamed";
+  uint64_t seed = 1;
+  ClockMode clock = ClockMode::Lockstep;
+  Method method = Method::Hungarian;
+  ArenaParams arena;
+  TimeParams time;
+  MissionParams mission;
+  StartParams start;
+  UavParams uav;
+  TargetParams target;
+  ObstacleParams obstacles;
+  NoiseParams noise;
+  ControlParams control;
+  AllocationParams allocation;
+  RuntimeParams runtime;
+};
+
+/// Ids: mission UAVs are 1..n, targets are 101..100+m (so logs read
+/// "uav 3", "target 102"); at most 100 mission UAVs.
+constexpr int kTargetIdBase = 100;
+inline int mission_id(int index) { return index + 1; }
+inline int target_id(int index) { return kTargetIdBase + 1 + index; }
+inline bool is_target_id(int id) { return id > kTargetIdBase; }
+
+}  // namespace roundup

@@ -1,0 +1,17 @@
+#include "roundup/common/params.hpp"
+
+namespace roundup {
+
+const char* to_string(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
+const char* to_string(Method m) { return m == Method::Hungarian ? "hungarian" : "greedy"; }
+const char* to_string(OnCapture m) { return m == OnCapture::Hold ? "hold" : "land"; }
+const char* to_string(EscapeMode m) {
+  switch (m) {
+    case EscapeMode::Dispersed: return "dispersed";
+    case EscapeMode::Formation: return "formation";
+    case EscapeMode::Group: return "group";
+  }
+  return "unknown";
+}
+
+}  // namespace roundup

@@ -1,0 +1,9 @@
+# roundup-launch: spawns and supervises the processes of one run.
+add_library(roundup_launch_lib STATIC launcher.cpp)
+target_include_directories(roundup_launch_lib PUBLIC .)
+target_link_libraries(roundup_launch_lib PUBLIC roundup_dds PRIVATE nlohmann_json::nlohmann_json)
+roundup_warnings(roundup_launch_lib)
+
+add_executable(roundup-launch launch_main.cpp)
+target_link_libraries(roundup-launch PRIVATE roundup_launch_lib CLI11::CLI11)
+roundup_warnings(roundup-launch)

@@ -1,0 +1,124 @@
+// The world core: single integrator of every UAV (unicycle (1)-(2) with the
+// heading perturbation), obstacles, simulated sensors, referee and the run
+// record. Pure C++, no DDS: the DDS node (world_node.hpp) and the tests
+// drive it. Deterministic for a given Params (seed included).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roundup/common/messages.hpp"
+#include "roundup/common/params.hpp"
+
+namespace roundup::world {
+
+struct Body {
+  int id = 0;
+  Role role = Role::Mission;
+  Vec2 position{0, 0};
+  double heading = 0;       ///< rad
+  double speed = 0;         ///< m/s, last applied v
+  double omega = 0;         ///< rad/s, last applied omega
+  double radius = 1;
+  bool alive = true;        ///< false once lost (removed) or landed
+  bool lost = false;        ///< its process was declared lost
+  bool landed = false;      ///< target taken out after capture (on_capture: land)
+  int assigned_target = -1; ///< from its latest claim (mission UAVs)
+  Vec2 start{0, 0};
+};
+
+struct Obstacle {
+  int id = 0;
+  Vec2 position{0, 0};
+  Vec2 velocity{0, 0};
+  double radius = 0;
+  bool dynamic = false;
+};
+
+/// One row of trajectories.csv.
+struct TrajectoryRow {
+  int64_t tick;
+  double time;
+  int id;
+  Role role;
+  Vec2 position;
+  double heading;
+  double speed;
+  int assigned_target;
+};
+
+/// (1)-(2): integrate one unicycle over dt with perturbation theta_dis (rad).
+/// Commands are saturated first: 0 <= v <= v_max, |omega| <= v / r_min.
+void integrate_unicycle(Vec2& position, double& heading, double v, double omega,
+                        double theta_dis, double dt);
+/// Saturate a command to the UAV's limits; returns true if it had to.
+bool saturate_command(double& v, double& omega, double v_max, double r_min);
+
+class World {
+ public:
+  /// Places starts and obstacles from the seed (uniform in
+  /// [start.min, start.max]^2 with clearance). Throws std::runtime_error
+  /// naming what does not fit if placement fails.
+  explicit World(const Params& p);
+
+  const Params& params() const { return p_; }
+  int64_t tick() const { return tick_; }
+  double time() const { return static_cast<double>(tick_) * p_.time.dt; }
+  int64_t sim_time_ns() const;
+  const std::vector<RosterEntry>& roster() const { return roster_; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  /// Ids the world still integrates and expects commands from (ascending).
+  std::vector<int> live_ids() const;
+
+  /// Sensor frames of every live UAV for the current tick (own noisy pose,
+  /// targets / UAVs within sensing range, obstacles within range), ascending id.
+  std::vector<SensorFrame> sense();
+
+  /// Apply one tick: each live UAV uses its command in `cmds`, or holds its
+  /// previous one (zero-order hold; counted as stale) when absent; lost UAVs
+  /// hover. Integrates, moves obstacles, referees, records, advances tick.
+  void step(const std::map<int, Command>& cmds);
+
+  /// Record a mission UAV's claim of this tick (assignment, agreement).
+  void record_claim(const Claim& c);
+  /// Declare a UAV's process lost (it hovers, removed after
+  /// runtime.lost_remove_after seconds).
+  void mark_lost(int id, const std::string& reason);
+
+  bool finished() const { return state_ == MissionState::Succeeded || state_ == MissionState::Failed; }
+  MissionState state() const { return state_; }
+  Status status() const;
+  /// Events since the last call (also kept for events.ndjson).
+  std::vector<Event> take_new_events();
+  const std::vector<TrajectoryRow>& trajectory() const { return rows_; }
+
+  /// Extra fields for summary.json (wall time, DDS counters, ...), merged in
+  /// by write_outputs.
+  void set_extra(const std::string& key, const std::string& json_value);
+  /// Writes summary.json, trajectories.csv, events.ndjson, trajectories.svg
+  /// (raw and Bezier-smoothed panels) into `dir` (created if needed).
+  void write_outputs(const std::string& dir) const;
+  /// summary.json's content.
+  std::string summary_json() const;
+
+ private:
+  // The implementation's state; see world.cpp.
+  Params p_;
+  int64_t tick_ = 0;
+  MissionState state_ = MissionState::Running;
+  std::vector<RosterEntry> roster_;
+  std::vector<Body> bodies_;
+  std::vector<Obstacle> obstacles_;
+  std::vector<TrajectoryRow> rows_;
+  std::vector<Event> events_;
+  std::size_t events_taken_ = 0;
+  std::map<std::string, std::string> extra_;
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace roundup::world

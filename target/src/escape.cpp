@@ -1,1 +1,175 @@
-// placeholder: being written
+// Target escape behaviour (DESIGN.md "Control", last paragraph; main paper
+// section 3.2 for the three escape modes). Every term is a desired velocity
+// in m/s; the sum is clipped to the target's v_max and converted with the
+// mission UAVs' unicycle law (agent::to_unicycle) using the target's own
+// v_max and R_min.
+#include "roundup/target/escape.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "roundup/agent/control.hpp"
+#include "roundup/common/rng.hpp"
+
+namespace roundup::target {
+namespace {
+
+/// Distances are floored here before dividing, m.
+constexpr double kMinDistance = 1e-3;
+
+/// Repulsion of the (7)-like form gain * (1/d - 1/range) / d along `away`
+/// (a unit vector), zero at or beyond `range`. Strong close in, fading to
+/// zero at the edge of the range.
+Vec2 inverse_repulsion(const Vec2& away, double d, double gain, double range) {
+  d = std::max(d, kMinDistance);
+  if (d >= range) return Vec2::Zero();
+  return away * (gain * (1.0 / d - 1.0 / range) / d);
+}
+
+/// Index of a target from its id (target_id(j) = kTargetIdBase + 1 + j).
+int target_index(int id) { return id - kTargetIdBase - 1; }
+
+}  // namespace
+
+std::vector<int> group_of_targets(const TargetParams& tp) {
+  const int n = std::max(tp.count, 0);
+  std::vector<int> g(static_cast<std::size_t>(n), 0);
+  switch (tp.escape) {
+    case EscapeMode::Dispersed:
+      for (int i = 0; i < n; ++i) g[static_cast<std::size_t>(i)] = i;
+      break;
+    case EscapeMode::Formation:
+      break;  // one group
+    case EscapeMode::Group: {
+      // Sizes in id order; default {count-1, 1}. Non-positive sizes are
+      // skipped; targets beyond the listed sizes form one extra last group;
+      // sizes beyond count are truncated. A single target is one group.
+      std::vector<int> sizes = tp.groups;
+      if (sizes.empty()) sizes = n > 1 ? std::vector<int>{n - 1, 1} : std::vector<int>{n};
+      int i = 0;
+      int group = 0;
+      for (int s : sizes) {
+        if (s <= 0) continue;
+        for (int k = 0; k < s && i < n; ++k) g[static_cast<std::size_t>(i++)] = group;
+        ++group;
+        if (i >= n) break;
+      }
+      for (; i < n; ++i) g[static_cast<std::size_t>(i)] = group;
+      break;
+    }
+  }
+  return g;
+}
+
+double escape_heading(const Params& p, int index) {
+  if (p.target.escape == EscapeMode::Dispersed) {
+    // Dispersed: each target its own heading, from its own stream.
+    Rng rng(p.seed, 2000 + static_cast<uint64_t>(std::max(index, 0)));
+    return wrap_angle(rng.uniform(0.0, 2.0 * kPi));
+  }
+  const std::vector<int> groups = group_of_targets(p.target);
+  const int group = (index >= 0 && index < static_cast<int>(groups.size()))
+                        ? groups[static_cast<std::size_t>(index)]
+                        : 0;
+  const int num_groups =
+      groups.empty() ? 1 : *std::max_element(groups.begin(), groups.end()) + 1;
+  if (p.target.heading_deg >= -360.0 && p.target.heading_deg <= 360.0) {
+    // Given heading: group 0 flees along it, the other sub-groups are spread
+    // evenly around the circle (heading + 2 pi g / num_groups), so groups
+    // split apart (formation mode has one group: the heading itself).
+    return wrap_angle(deg2rad(p.target.heading_deg) + 2.0 * kPi * group / num_groups);
+  }
+  // Drawn per group, from a stream shared by the group's members.
+  Rng rng(p.seed, 1000 + static_cast<uint64_t>(group));
+  return wrap_angle(rng.uniform(0.0, 2.0 * kPi));
+}
+
+EscapeTerms escape_terms(const SensorFrame& frame, int index, const Params& p) {
+  const TargetParams& tp = p.target;
+  EscapeTerms t;
+  const Vec2& x = frame.position;
+
+  // Flee from every sensed pursuer, (7)-like: k_flee (1/d - 1/R_s) / d
+  // along unit(x - x_p), R_s = target sensing range. Strong close in, zero
+  // at the sensing range (k_flee 60, R_s 40: 2.1 m/s at 5 m, 0.45 at 10 m).
+  for (const auto& u : frame.uavs) {
+    const Vec2 rel = x - u.position;
+    const double d = rel.norm();
+    const Vec2 away = d > 0.0 ? Vec2(rel / d) : Vec2(1.0, 0.0);
+    t.flee += inverse_repulsion(away, d, tp.k_flee, tp.sensing_range);
+  }
+
+  // The mode's escape heading, k_escape m/s along it.
+  const double h = escape_heading(p, index);
+  t.escape = tp.k_escape * Vec2(std::cos(h), std::sin(h));
+
+  if (tp.escape == EscapeMode::Dispersed) {
+    // Separation from every other sensed target within 2 R_form (same form
+    // as the flee term, gain k_separation) so dispersed targets spread
+    // beyond the clustering threshold R_form.
+    const double range = 2.0 * p.allocation.r_form;
+    for (const auto& o : frame.targets) {
+      const Vec2 rel = x - o.position;
+      const double d = rel.norm();
+      const Vec2 away = d > 0.0 ? Vec2(rel / d) : Vec2(1.0, 0.0);
+      t.separation += inverse_repulsion(away, d, tp.k_separation, range);
+    }
+  } else {
+    // Cohesion with the sensed mates of the same (sub-)group. The formation
+    // slot is the mean, over mates m, of the point at formation_spacing s
+    // from m on the line to it: slot = mean_m (x_m - s unit(x_m - x)), and
+    // cohesion = k_cohesion (slot - x) = k_cohesion mean_m (|d_m| - s)
+    // unit(d_m): a mate closer than s repels, one farther than s attracts,
+    // so neighbours settle s apart around their centroid.
+    const std::vector<int> groups = group_of_targets(tp);
+    auto group_of = [&](int j) {
+      return (j >= 0 && j < static_cast<int>(groups.size())) ? groups[static_cast<std::size_t>(j)]
+                                                            : -1;
+    };
+    const int own = group_of(index);
+    Vec2 sum = Vec2::Zero();
+    int mates = 0;
+    for (const auto& o : frame.targets) {
+      const int j = target_index(o.uav_id);
+      if (j == index || group_of(j) != own) continue;
+      const Vec2 d = o.position - x;
+      const double r = d.norm();
+      ++mates;
+      if (r > 0.0) sum += (r - tp.formation_spacing) * (d / r);
+    }
+    if (mates > 0) t.cohesion = tp.k_cohesion * sum / static_cast<double>(mates);
+  }
+
+  // (14) obstacle repulsion with the target's beta and D_max = R_s / 2.
+  for (const auto& o : frame.obstacles) {
+    agent::ObstacleView ov;
+    ov.position = o.position;
+    ov.velocity = o.velocity;
+    ov.radius = o.radius;
+    t.obstacle += agent::obstacle_repulsion(x, ov, tp.beta, tp.sensing_range / 2.0);
+  }
+
+  // Virtual walls (Cao), the same form as (14).
+  t.wall = agent::wall_repulsion(x, p.arena, tp.k_wall, tp.wall_range);
+
+  t.total = clip_norm(t.flee + t.escape + t.cohesion + t.separation + t.obstacle + t.wall,
+                      tp.v_max);
+  return t;
+}
+
+Command escape_command(const SensorFrame& frame, int index, const Params& p) {
+  const EscapeTerms t = escape_terms(frame, index, p);
+  UavParams own;
+  own.v_max = p.target.v_max;
+  own.r_min = p.target.r_min;
+  own.radius = p.target.radius;
+  own.sensing_range = p.target.sensing_range;
+  own.d_max = p.target.sensing_range / 2.0;
+  // The same unicycle law as the mission UAVs (k_heading, v_turn_min from
+  // the control section), with the target's own v_max and R_min.
+  const agent::UnicycleCommand c = agent::to_unicycle(t.total, frame.heading, p.target.v_max, own,
+                                                      p.control);
+  return Command{frame.uav_id, frame.tick, c.v, c.omega};
+}
+
+}  // namespace roundup::target

@@ -1,1 +1,2 @@
-# (filled in as the tests land)
+# Control law (agent) and escape behaviour (target): pure unit tests.
+roundup_gtest(test_control unit SOURCES unit/test_control.cpp unit/test_escape.cpp LIBS roundup_control roundup_escape)

@@ -1,0 +1,524 @@
+// Unit tests of the mission-UAV control law (agent/control.hpp): every term
+// against hand-computed values (arithmetic in the comments), the limits of
+// the unicycle conversion, and two small closed loops.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "roundup/agent/control.hpp"
+#include "roundup/common/rng.hpp"
+
+namespace roundup::agent {
+namespace {
+
+constexpr double kEps = 1e-9;
+
+void expect_vec(const Vec2& got, double x, double y, double tol = 1e-9) {
+  EXPECT_NEAR(got.x(), x, tol) << "got (" << got.x() << ", " << got.y() << ")";
+  EXPECT_NEAR(got.y(), y, tol) << "got (" << got.x() << ", " << got.y() << ")";
+}
+
+ObstacleView obstacle(double x, double y, double r) {
+  ObstacleView o;
+  o.position = Vec2(x, y);
+  o.radius = r;
+  return o;
+}
+
+// ---------------------------------------------------------------- (8)
+
+TEST(SlotAttraction, HandValues) {
+  // -1 * ((1, 2) - (4, -2)) = -(-3, 4) = (3, -4)
+  expect_vec(slot_attraction(Vec2(1, 2), Vec2(4, -2), 1.0), 3.0, -4.0);
+  // -0.5 * ((10, 0) - (0, 0)) = (-5, 0)
+  expect_vec(slot_attraction(Vec2(10, 0), Vec2(0, 0), 0.5), -5.0, 0.0);
+  expect_vec(slot_attraction(Vec2(7, 7), Vec2(7, 7), 1.0), 0.0, 0.0);
+}
+
+// ---------------------------------------------------------------- (12)/(13)
+
+TEST(NeighbourForce, RepulsionRegionR1) {
+  const Vec2 x(0, 0);
+  // neighbour (3,0), mu 0.6, R1 4: 0.6 * (3,0) * (3-4)/3 = (-0.6, 0)
+  expect_vec(neighbour_force(x, Vec2(3, 0), 0.6, 4, 10, 40), -0.6, 0.0);
+  // neighbour (0,2): 0.6 * (0,2) * (2-4)/2 = (0, -1.2)
+  expect_vec(neighbour_force(x, Vec2(0, 2), 0.6, 4, 10, 40), 0.0, -1.2);
+  // farthest gain mu2 0.05, neighbour (-1,0): 0.05 * (-1,0) * (1-4)/1 = (0.15, 0)
+  expect_vec(neighbour_force(x, Vec2(-1, 0), 0.05, 4, 10, 40), 0.15, 0.0);
+}
+
+TEST(NeighbourForce, BoundariesAndEquilibrium) {
+  const Vec2 x(0, 0);
+  // r = R1 = 4: (4-4) = 0, continuous with the equilibrium region
+  expect_vec(neighbour_force(x, Vec2(4, 0), 0.6, 4, 10, 40), 0.0, 0.0);
+  // r = 5 ((3,4)) and r = 7: equilibrium region R1 < r <= R2 -> 0
+  expect_vec(neighbour_force(x, Vec2(3, 4), 0.6, 4, 10, 40), 0.0, 0.0);
+  expect_vec(neighbour_force(x, Vec2(0, -7), 0.6, 4, 10, 40), 0.0, 0.0);
+  // r = R2 = 10 ((6,8)): still equilibrium
+  expect_vec(neighbour_force(x, Vec2(6, 8), 0.6, 4, 10, 40), 0.0, 0.0);
+  // r = 0: no direction
+  expect_vec(neighbour_force(x, x, 0.6, 4, 10, 40), 0.0, 0.0);
+}
+
+TEST(NeighbourForce, AttractionRegionR3) {
+  const Vec2 x(0, 0);
+  // r = 10.5: 0.6 * 10.5 * (10.5-10)/10.5 = 0.3 along +x
+  expect_vec(neighbour_force(x, Vec2(10.5, 0), 0.6, 4, 10, 40), 0.3, 0.0);
+  // (12,16), r = 20: 0.6 * (12,16) * (20-10)/20 = (3.6, 4.8)
+  expect_vec(neighbour_force(x, Vec2(12, 16), 0.6, 4, 10, 40), 3.6, 4.8);
+  // r = R3 = 40: 0.6 * 40 * 30/40 = 18 (last point of the region)
+  expect_vec(neighbour_force(x, Vec2(40, 0), 0.6, 4, 10, 40), 18.0, 0.0);
+  // r > R3: zero
+  expect_vec(neighbour_force(x, Vec2(40.01, 0), 0.6, 4, 10, 40), 0.0, 0.0);
+  expect_vec(neighbour_force(x, Vec2(0, 100), 0.6, 4, 10, 40), 0.0, 0.0);
+  // translation invariance: x = (5,5), neighbour (5,25): (0, 0.6*20*10/20) = (0, 6)
+  expect_vec(neighbour_force(Vec2(5, 5), Vec2(5, 25), 0.6, 4, 10, 40), 0.0, 6.0);
+}
+
+// ---------------------------------------------------------------- (14)
+
+TEST(ObstacleRepulsion, HandValueAtFiveMetres) {
+  // centre (15,0), radius 10, x = (0,0): d = 15 - 10 = 5, u = (-1, 0)
+  // 60 * (20 - 5)^2 / 5^3 = 60 * 225 / 125 = 108
+  expect_vec(obstacle_repulsion(Vec2(0, 0), obstacle(15, 0, 10), 60, 20), -108.0, 0.0);
+  // centre (0,0), radius 10, x = (9,12): |x| = 15, d = 5, u = (0.6, 0.8)
+  // 108 * (0.6, 0.8) = (64.8, 86.4)
+  expect_vec(obstacle_repulsion(Vec2(9, 12), obstacle(0, 0, 10), 60, 20), 64.8, 86.4);
+  // d = 19: 60 * 1^2 / 19^3 = 60 / 6859
+  expect_vec(obstacle_repulsion(Vec2(0, 0), obstacle(29, 0, 10), 60, 20), -60.0 / 6859.0, 0.0);
+}
+
+TEST(ObstacleRepulsion, ZeroAtAndBeyondDmax) {
+  // d = 20 = D_max and d = 25
+  expect_vec(obstacle_repulsion(Vec2(0, 0), obstacle(30, 0, 10), 60, 20), 0.0, 0.0);
+  expect_vec(obstacle_repulsion(Vec2(0, 0), obstacle(35, 0, 10), 60, 20), 0.0, 0.0);
+}
+
+TEST(ObstacleRepulsion, FiniteAndCappedInside) {
+  // x inside the obstacle: d floored at 1e-3 -> capped at 1e3, pushing out (-x)
+  const Vec2 f = obstacle_repulsion(Vec2(14, 0), obstacle(15, 0, 10), 60, 20);
+  ASSERT_TRUE(finite(f));
+  expect_vec(f, -1e3, 0.0, 1e-6);
+  // at the centre: still finite
+  EXPECT_TRUE(finite(obstacle_repulsion(Vec2(15, 0), obstacle(15, 0, 10), 60, 20)));
+  // monotone: closer is stronger
+  const double f2 = obstacle_repulsion(Vec2(0, 0), obstacle(12, 0, 10), 60, 20).norm();
+  const double f5 = obstacle_repulsion(Vec2(0, 0), obstacle(15, 0, 10), 60, 20).norm();
+  const double f10 = obstacle_repulsion(Vec2(0, 0), obstacle(20, 0, 10), 60, 20).norm();
+  EXPECT_GT(f2, f5);
+  EXPECT_GT(f5, f10);
+}
+
+// ---------------------------------------------------------------- walls
+
+TEST(WallRepulsion, HandValues) {
+  ArenaParams arena;  // 200 x 200
+  // centre: nothing
+  expect_vec(wall_repulsion(Vec2(100, 100), arena, 40, 5), 0.0, 0.0);
+  // 1 m from the west wall: 40 * (5-1)^2 / 1^3 = 640, inward (+x)
+  expect_vec(wall_repulsion(Vec2(1, 100), arena, 40, 5), 640.0, 0.0);
+  // (198,197): east d = 2 -> 40*9/8 = 45 (-x); north d = 3 -> 40*4/27 (-y)
+  expect_vec(wall_repulsion(Vec2(198, 197), arena, 40, 5), -45.0, -160.0 / 27.0);
+  // 2 m from the south wall: 40 * 9 / 8 = 45 (+y)
+  expect_vec(wall_repulsion(Vec2(100, 2), arena, 40, 5), 0.0, 45.0);
+  // exactly at the range: zero
+  expect_vec(wall_repulsion(Vec2(5, 100), arena, 40, 5), 0.0, 0.0);
+  // outside the arena: floored distance -> the capped push back in
+  expect_vec(wall_repulsion(Vec2(-1, 100), arena, 40, 5), 1e3, 0.0, 1e-6);
+}
+
+// ---------------------------------------------------------------- Cao (35)
+
+TEST(SafeBraking, ThreePiecesAndContinuity) {
+  const double a = 6.0, p = 1.5;  // a / p^2 = 2.666..., a / p = 4
+  EXPECT_DOUBLE_EQ(safe_braking_speed(-1.0, a, p), 0.0);
+  EXPECT_DOUBLE_EQ(safe_braking_speed(0.0, a, p), 0.0);
+  // linear piece r p: 1 * 1.5, 2 * 1.5
+  EXPECT_NEAR(safe_braking_speed(1.0, a, p), 1.5, kEps);
+  EXPECT_NEAR(safe_braking_speed(2.0, a, p), 3.0, kEps);
+  // sqrt piece: sqrt(2*6*8 - 36/2.25) = sqrt(96 - 16) = sqrt(80)
+  EXPECT_NEAR(safe_braking_speed(8.0, a, p), std::sqrt(80.0), kEps);
+  // sqrt(2*6*10 - 16) = sqrt(104)
+  EXPECT_NEAR(safe_braking_speed(10.0, a, p), std::sqrt(104.0), kEps);
+  // continuity at r = a / p^2: both pieces give a / p = 4
+  const double r0 = a / (p * p);
+  EXPECT_NEAR(safe_braking_speed(r0 - 1e-9, a, p), 4.0, 1e-6);
+  EXPECT_NEAR(safe_braking_speed(r0 + 1e-9, a, p), 4.0, 1e-6);
+  EXPECT_NEAR(safe_braking_speed(r0, a, p), 4.0, 1e-9);
+  // monotone non-decreasing
+  double prev = 0.0;
+  for (double r = 0.0; r < 50.0; r += 0.05) {
+    const double v = safe_braking_speed(r, a, p);
+    EXPECT_GE(v, prev - 1e-12);
+    prev = v;
+  }
+}
+
+// ---------------------------------------------------------------- Chang
+
+TEST(RotationalField, GoalOnTheLeftTurnsCounterclockwise) {
+  // x = (0,0), obstacle centre (15,0), radius 10: d = 5, D_max = 20.
+  // desired (3,4): |desired| = 5, cross((15,0),(3,4)) = 60 >= 0 -> left
+  // tangent (0,1); magnitude 0.8 * 5 * (20-5)/20 = 3 -> (0, 3)
+  const Vec2 desired(3, 4);
+  const Vec2 f = rotational_field(Vec2(0, 0), desired, obstacle(15, 0, 10), 0.8, 20);
+  expect_vec(f, 0.0, 3.0);
+  // adding it turns the desired direction counterclockwise
+  const Vec2 sum = desired + f;
+  EXPECT_GT(std::atan2(sum.y(), sum.x()), std::atan2(desired.y(), desired.x()));
+  // perpendicular to the line of sight
+  EXPECT_NEAR(f.dot(Vec2(15, 0)), 0.0, kEps);
+}
+
+TEST(RotationalField, GoalOnTheRightTurnsClockwise) {
+  // desired (3,-4): cross = 15*(-4) = -60 < 0 -> (0, -3)
+  const Vec2 f = rotational_field(Vec2(0, 0), Vec2(3, -4), obstacle(15, 0, 10), 0.8, 20);
+  expect_vec(f, 0.0, -3.0);
+}
+
+TEST(RotationalField, HeadOnPicksLeftDeterministically) {
+  // desired (5,0) exactly at the centre: cross = 0 -> left, 0.8*5*15/20 = 3
+  expect_vec(rotational_field(Vec2(0, 0), Vec2(5, 0), obstacle(15, 0, 10), 0.8, 20), 0.0, 3.0);
+}
+
+TEST(RotationalField, ZeroWhenMovingAwayOrOutOfRange) {
+  const ObstacleView o = obstacle(15, 0, 10);
+  expect_vec(rotational_field(Vec2(0, 0), Vec2(-1, 0), o, 0.8, 20), 0.0, 0.0);  // away
+  expect_vec(rotational_field(Vec2(0, 0), Vec2(0, 1), o, 0.8, 20), 0.0, 0.0);   // tangent
+  expect_vec(rotational_field(Vec2(0, 0), Vec2(0, 0), o, 0.8, 20), 0.0, 0.0);   // no desire
+  // d = 30 >= D_max
+  expect_vec(rotational_field(Vec2(0, 0), Vec2(1, 0), obstacle(40, 0, 10), 0.8, 20), 0.0, 0.0);
+}
+
+// ---------------------------------------------------------------- (18)
+
+TEST(SwarmTerm, HandValues) {
+  ControlParams cp;  // w1 = w2 = w3 = 1, k_swarm = 0.02
+  SwarmView s;
+  s.valid = true;
+  s.target = Vec2(50, 0);
+  s.centroid = Vec2(10, 0);
+  s.d_min = 30;
+  s.d_max = 50;
+  // d_sf = 40: (40-30) + (50-40) + 40 = 60; 0.02 * 60 = 1.2 along +x
+  expect_vec(swarm_term(s, cp), 1.2, 0.0);
+  // w1 = 2, w2 = 0.5: 2*10 + 0.5*10 + 40 = 65 -> 1.3
+  ControlParams cw = cp;
+  cw.w1 = 2.0;
+  cw.w2 = 0.5;
+  expect_vec(swarm_term(s, cw), 1.3, 0.0);
+  // diagonal: target (30,40), centroid (0,0), d_sf = 50, D_min 45, D_max 60:
+  // 5 + 10 + 50 = 65, * 0.02 = 1.3, * (0.6, 0.8) = (0.78, 1.04)
+  s.target = Vec2(30, 40);
+  s.centroid = Vec2(0, 0);
+  s.d_min = 45;
+  s.d_max = 60;
+  expect_vec(swarm_term(s, cp), 0.78, 1.04);
+}
+
+TEST(SwarmTerm, ZeroWhenInvalidOrCoincident) {
+  ControlParams cp;
+  SwarmView s;
+  s.valid = false;
+  s.target = Vec2(50, 0);
+  s.d_max = 10;
+  expect_vec(swarm_term(s, cp), 0.0, 0.0);
+  s.valid = true;
+  s.centroid = s.target;
+  expect_vec(swarm_term(s, cp), 0.0, 0.0);
+}
+
+// ---------------------------------------------------------------- unicycle
+
+TEST(ToUnicycle, HandValues) {
+  UavParams up;     // v_max 10, r_min 5
+  ControlParams cp; // k_heading 3, v_turn_min 2
+  // straight ahead: v = 10, omega = 0
+  UnicycleCommand c = to_unicycle(Vec2(10, 0), 0.0, 10.0, up, cp);
+  EXPECT_NEAR(c.v, 10.0, kEps);
+  EXPECT_NEAR(c.omega, 0.0, kEps);
+  // goal on the left (90 deg): v = max(10 cos 90, min(10, 2)) = 2,
+  // omega = clamp(3 * pi/2, +-2/5) = +0.4 (counterclockwise)
+  c = to_unicycle(Vec2(0, 10), 0.0, 10.0, up, cp);
+  EXPECT_NEAR(c.v, 2.0, kEps);
+  EXPECT_NEAR(c.omega, 0.4, kEps);
+  // on the right: omega = -0.4
+  c = to_unicycle(Vec2(0, -10), 0.0, 10.0, up, cp);
+  EXPECT_NEAR(c.v, 2.0, kEps);
+  EXPECT_NEAR(c.omega, -0.4, kEps);
+  // small error 0.1 rad, |desired| 5: v = 5 cos 0.1, omega = 3 * 0.1 = 0.3
+  // (< v / 5 = 0.995, not clamped)
+  c = to_unicycle(5.0 * Vec2(std::cos(0.1), std::sin(0.1)), 0.0, 10.0, up, cp);
+  EXPECT_NEAR(c.v, 5.0 * std::cos(0.1), kEps);
+  EXPECT_NEAR(c.omega, 0.3, kEps);
+  // the cap: |desired| 10, v_cap 1 -> v = 1
+  c = to_unicycle(Vec2(10, 0), 0.0, 1.0, up, cp);
+  EXPECT_NEAR(c.v, 1.0, kEps);
+  // |desired| above v_max: v = v_max
+  c = to_unicycle(Vec2(50, 0), 0.0, 100.0, up, cp);
+  EXPECT_NEAR(c.v, 10.0, kEps);
+  // the heading wraps: heading 3.0, desired at -3.0 rad -> e = 2pi - 6 = 0.283
+  c = to_unicycle(Vec2(std::cos(-3.0), std::sin(-3.0)), 3.0, 10.0, up, cp);
+  EXPECT_GT(c.omega, 0.0);
+  // no desire: stop
+  c = to_unicycle(Vec2(0, 0), 1.0, 10.0, up, cp);
+  EXPECT_EQ(c.v, 0.0);
+  EXPECT_EQ(c.omega, 0.0);
+  // zero cap: stop (and therefore no turn)
+  c = to_unicycle(Vec2(5, 5), 1.0, 0.0, up, cp);
+  EXPECT_EQ(c.v, 0.0);
+  EXPECT_EQ(c.omega, 0.0);
+}
+
+TEST(ToUnicycle, LimitsHoldOverRandomSweep) {
+  UavParams up;
+  ControlParams cp;
+  Rng rng(42, 7);
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 desired(rng.uniform(-30, 30), rng.uniform(-30, 30));
+    const double heading = rng.uniform(-10, 10);
+    const double v_cap = rng.uniform(0, 15);
+    const UnicycleCommand c = to_unicycle(desired, heading, v_cap, up, cp);
+    ASSERT_GE(c.v, 0.0);
+    ASSERT_LE(c.v, v_cap + 1e-12);
+    ASSERT_LE(c.v, up.v_max + 1e-12);
+    ASSERT_LE(std::abs(c.omega), c.v / up.r_min + 1e-12);
+    // turns the right way: the sign of omega follows the heading error
+    const double e = wrap_angle(std::atan2(desired.y(), desired.x()) - heading);
+    if (std::abs(e) > 1e-6 && c.v > 0.0) {
+      ASSERT_EQ(c.omega > 0.0, e > 0.0) << "e = " << e;
+    }
+  }
+}
+
+// ---------------------------------------------------------------- compute_terms
+
+TEST(ComputeTerms, HandCombination) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.has_goal = true;
+  in.goal = Vec2(110, 100);  // attraction -1 * (-10, 0) = (10, 0)
+  NeighbourView n1, n2, n3;
+  n1.id = 2;
+  n1.position = Vec2(103, 100);  // nearest, r = 3: 0.6*(3,0)*(-1/3) = (-0.6, 0)
+  n2.id = 3;
+  n2.position = Vec2(100, 120);  // farthest, r = 20: 0.05*(0,20)*(10/20) = (0, 0.5)
+  n3.id = 4;
+  n3.position = Vec2(100, 93);   // r = 7, neither nearest nor farthest
+  in.uavs = {n3, n2, n1};
+  NeighbourView tg;
+  tg.id = 101;
+  tg.position = Vec2(100, 102);  // r = 2 < R1: 0.6*(0,2)*(2-4)/2 = (0, -1.2)
+  in.targets = {tg};
+
+  const ControlTerms t = compute_terms(in, cp, up, arena);
+  expect_vec(t.attraction, 10.0, 0.0);
+  expect_vec(t.swarm, 0.0, 0.0);
+  expect_vec(t.nearest, -0.6, 0.0);
+  expect_vec(t.farthest, 0.0, 0.5);
+  expect_vec(t.obstacle, 0.0, 0.0);
+  expect_vec(t.rotation, 0.0, 0.0);
+  expect_vec(t.wall, 0.0, 0.0);
+  expect_vec(t.target_clearance, 0.0, -1.2);
+  // (10 - 0.6, 0.5 - 1.2)
+  expect_vec(t.total, 9.4, -0.7);
+  // nothing to brake for: the walls are 98 m away
+  EXPECT_NEAR(t.speed_cap, 10.0, kEps);
+}
+
+TEST(ComputeTerms, SingleNeighbourIsNearestOnly) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  NeighbourView n;
+  n.position = Vec2(120, 100);  // r = 20: 0.6 * 20 * 10/20 = 6
+  in.uavs = {n};
+  const ControlTerms t = compute_terms(in, cp, up, arena);
+  expect_vec(t.nearest, 6.0, 0.0);
+  expect_vec(t.farthest, 0.0, 0.0);
+  expect_vec(t.total, 6.0, 0.0);
+}
+
+TEST(ComputeTerms, BrakingTowardsAnObstacle) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(50, 100);
+  in.has_goal = true;
+  in.goal = Vec2(150, 100);  // attraction (100, 0)
+  in.obstacles = {obstacle(70, 100, 10)};
+  // d = 20 - 10 = 10: (14) 60 * 10^2 / 10^3 = 6 -> (-6, 0)
+  // rotation: head-on, left: 0.8 * 100 * (20-10)/20 = 40 -> (0, 40)
+  // total (94, 40), |total| = sqrt(10436), cos to the obstacle = 94/sqrt(10436)
+  // free distance r = 20 - 10 - 1 (radius) - 1 (margin) = 8:
+  // D(8) = sqrt(80); cap = sqrt(80) / (94 / sqrt(10436)) = 9.7204...
+  const ControlTerms t = compute_terms(in, cp, up, arena);
+  expect_vec(t.obstacle, -6.0, 0.0);
+  expect_vec(t.rotation, 0.0, 40.0);
+  expect_vec(t.total, 94.0, 40.0);
+  EXPECT_NEAR(t.speed_cap, std::sqrt(80.0) * std::sqrt(10436.0) / 94.0, 1e-9);
+  EXPECT_LT(t.speed_cap, up.v_max);
+}
+
+TEST(ComputeTerms, NeverStuckWhenLeavingAnObstacle) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(50, 100);
+  in.has_goal = true;
+  in.goal = Vec2(0, 100);                  // away from the obstacle
+  in.obstacles = {obstacle(62, 100, 10)};  // surface 2 m away: free distance 0
+  const ControlTerms t = compute_terms(in, cp, up, arena);
+  EXPECT_LT(t.total.x(), 0.0);
+  EXPECT_NEAR(t.speed_cap, up.v_max, kEps);
+  const UnicycleCommand c = compute_command(in, cp, up, arena);
+  EXPECT_GT(c.v, 0.0);
+  // pointing into it (heading 0) while wanting to leave: still moves to turn
+  in.heading = 0.0;
+  const UnicycleCommand c2 = compute_command(in, cp, up, arena);
+  EXPECT_GT(c2.v, 0.0);
+  EXPECT_GT(std::abs(c2.omega), 0.0);
+}
+
+TEST(ComputeTerms, BrakingTowardsAWall) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 4);
+  in.has_goal = true;
+  in.goal = Vec2(100, -50);  // attraction (0, -54)
+  // south wall d = 4 < 5: 40 * 1 / 64 = 0.625 up; total (0, -53.375)
+  // free distance 4 - 1 - 1 = 2: D(2) = 2 * 1.5 = 3, cos = 1 -> cap 3
+  const ControlTerms t = compute_terms(in, cp, up, arena);
+  expect_vec(t.wall, 0.0, 0.625);
+  expect_vec(t.total, 0.0, -53.375);
+  EXPECT_NEAR(t.speed_cap, 3.0, kEps);
+}
+
+// ---------------------------------------------------------------- closed loop
+
+struct Pose {
+  Vec2 p;
+  double theta;
+};
+
+// (1) unicycle kinematics, forward Euler over one tick.
+void step(Pose& s, const UnicycleCommand& c, double dt) {
+  s.p += dt * c.v * Vec2(std::cos(s.theta), std::sin(s.theta));
+  s.theta = wrap_angle(s.theta + dt * c.omega);
+}
+
+struct LoopResult {
+  double final_distance;
+  double min_surface_distance;
+  double max_speed;
+};
+
+const ObstacleView kBlocker = obstacle(60, 100, 10);
+const Vec2 kGoalBehind(100, 100);  // on the line start -> centre: the local-minimum setup
+
+LoopResult run_goal_behind_obstacle(const ControlParams& cp, Pose s) {
+  const UavParams up;
+  const ArenaParams arena;
+  const ObstacleView& o = kBlocker;
+  LoopResult r{0.0, 1e9, 0.0};
+  for (int k = 0; k < 600; ++k) {  // 60 s at 0.1 s
+    ControlInput in;
+    in.position = s.p;
+    in.heading = s.theta;
+    in.has_goal = true;
+    in.goal = kGoalBehind;
+    if ((s.p - o.position).norm() - o.radius < up.d_max) in.obstacles = {o};
+    const UnicycleCommand c = compute_command(in, cp, up, arena);
+    r.max_speed = std::max(r.max_speed, c.v);
+    step(s, c, 0.1);
+    r.min_surface_distance = std::min(r.min_surface_distance, (s.p - o.position).norm() - o.radius);
+  }
+  r.final_distance = (s.p - kGoalBehind).norm();
+  return r;
+}
+
+TEST(ClosedLoop, RotationalFieldLeadsAroundAnObstacleToTheGoal) {
+  const ControlParams cp;
+  const LoopResult r = run_goal_behind_obstacle(cp, Pose{Vec2(20, 100), 0.0});
+  EXPECT_LT(r.final_distance, 3.0);
+  // never inside the obstacle, body radius (1 m) included
+  EXPECT_GT(r.min_surface_distance, UavParams{}.radius);
+  EXPECT_LE(r.max_speed, UavParams{}.v_max + 1e-12);
+  // without the field the unicycle's own turn breaks the symmetry too, but
+  // it gets much closer to the obstacle (about 1.3 m vs 4.6 m of surface
+  // clearance with the defaults)
+  ControlParams no_rot = cp;
+  no_rot.k_rot = 0.0;
+  const LoopResult r0 = run_goal_behind_obstacle(no_rot, Pose{Vec2(20, 100), 0.0});
+  EXPECT_GT(r.min_surface_distance, r0.min_surface_distance + 1.0);
+}
+
+TEST(ClosedLoop, RotationalFieldLeavesTheLocalMinimum) {
+  // The equilibrium of (8) and (14) on the line in front of the obstacle:
+  // x = 50 - d (surface distance d), attraction 100 - x = 50 + d, repulsion
+  // 60 (20 - d)^2 / d^3; solve 60 (20-d)^2 / d^3 = 50 + d by bisection
+  // (d ~ 5.95 m).
+  double lo = 0.5, hi = 20.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const double f = 60.0 * (20.0 - mid) * (20.0 - mid) / (mid * mid * mid) - (50.0 + mid);
+    (f > 0.0 ? lo : hi) = mid;
+  }
+  const Pose trap{Vec2(50.0 - lo, 100.0), 0.0};
+  ControlParams no_rot;
+  no_rot.k_rot = 0.0;
+  {
+    ControlInput in;
+    in.position = trap.p;
+    in.has_goal = true;
+    in.goal = kGoalBehind;
+    in.obstacles = {kBlocker};
+    // a local minimum indeed: the desired velocity vanishes there ...
+    EXPECT_LT(compute_terms(in, no_rot, UavParams{}, ArenaParams{}).total.norm(), 1e-6);
+  }
+  // ... and without the rotational field the UAV stays trapped
+  const LoopResult r0 = run_goal_behind_obstacle(no_rot, trap);
+  EXPECT_GT(r0.final_distance, 40.0);
+  // with it, the UAV leaves, passes the obstacle and reaches the goal
+  const LoopResult r = run_goal_behind_obstacle(ControlParams{}, trap);
+  EXPECT_LT(r.final_distance, 3.0);
+  EXPECT_GT(r.min_surface_distance, UavParams{}.radius);
+}
+
+TEST(ClosedLoop, PursuerFollowsAGoalMovingAtSixMetresPerSecond) {
+  const ControlParams cp;
+  const UavParams up;
+  const ArenaParams arena;
+  // goal on a circle of radius 40 m around the arena centre at 6 m/s
+  const Vec2 c(100, 100);
+  const double radius = 40.0, w = 6.0 / radius;
+  Pose s{Vec2(20, 20), 0.0};
+  double worst_late = 0.0;
+  for (int k = 0; k <= 600; ++k) {
+    const double time = 0.1 * k;
+    const Vec2 goal = c + radius * Vec2(std::cos(w * time), std::sin(w * time));
+    if (time >= 30.0) worst_late = std::max(worst_late, (s.p - goal).norm());
+    ControlInput in;
+    in.position = s.p;
+    in.heading = s.theta;
+    in.has_goal = true;
+    in.goal = goal;
+    step(s, compute_command(in, cp, up, arena), 0.1);
+  }
+  // a proportional pursuer lags about v / k_att = 6 m behind; it must stay
+  // close over the whole second half
+  EXPECT_LT(worst_late, 10.0);
+}
+
+}  // namespace
+}  // namespace roundup::agent

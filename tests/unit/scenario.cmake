@@ -1,1 +1,6 @@
-# (filled in as the tests land)
+# Scenario files: parsing, overrides, round trip, validation messages, and
+# every shipped scenario under deploy/scenarios/.
+roundup_gtest(test_scenario unit SOURCES unit/test_scenario.cpp LIBS roundup_common)
+target_compile_definitions(test_scenario PRIVATE
+  ROUNDUP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios"
+  ROUNDUP_PARAMETERS_DOC="${PROJECT_SOURCE_DIR}/docs/parameters.md")

@@ -38,6 +38,8 @@ struct Obstacle {
   bool dynamic = false;
 };
 
+struct RunRecord;  // report.hpp
+
 /// One row of trajectories.csv.
 struct TrajectoryRow {
   int64_t tick;
@@ -51,7 +53,9 @@ struct TrajectoryRow {
 };
 
 /// (1)-(2): integrate one unicycle over dt with perturbation theta_dis (rad).
-/// Commands are saturated first: 0 <= v <= v_max, |omega| <= v / r_min.
+/// Explicit Euler on the pre-step heading: position += v dt (cos, sin)(heading
+/// + theta_dis), then heading += omega dt (wrapped to (-pi, pi]).
+/// The caller saturates the command first (saturate_command; World::step does).
 void integrate_unicycle(Vec2& position, double& heading, double v, double omega,
                         double theta_dis, double dt);
 /// Saturate a command to the UAV's limits; returns true if it had to.
@@ -63,6 +67,12 @@ class World {
   /// [start.min, start.max]^2 with clearance). Throws std::runtime_error
   /// naming what does not fit if placement fails.
   explicit World(const Params& p);
+  /// Copies are independent (the implementation state is deep-copied).
+  World(const World& other);
+  World& operator=(const World& other);
+  World(World&&) = default;
+  World& operator=(World&&) = default;
+  ~World();
 
   const Params& params() const { return p_; }
   int64_t tick() const { return tick_; }
@@ -104,6 +114,14 @@ class World {
   void write_outputs(const std::string& dir) const;
   /// summary.json's content.
   std::string summary_json() const;
+  /// Everything the outputs are made of (report.hpp), for tools and tests.
+  RunRecord run_record() const;
+
+  /// The body with this id; throws std::out_of_range if there is none.
+  const Body& body(int id) const;
+  /// For tests and tools: put a body at `position` with `heading` (rad), as
+  /// if it had been there all along (no path length, no events).
+  void set_pose(int id, const Vec2& position, double heading);
 
  private:
   // The implementation's state; see world.cpp.
@@ -117,6 +135,15 @@ class World {
   std::vector<Event> events_;
   std::size_t events_taken_ = 0;
   std::map<std::string, std::string> extra_;
+
+  Body& body_ref(int id);
+  void emit(int64_t tick, const std::string& kind, int uav_id, const std::string& detail);
+  void referee(int64_t now);
+  void end_mission(int64_t now, MissionState state, const std::string& reason,
+                   const std::string& detail);
+  void track_clearances();
+  void record_tick();
+
   struct Impl;
   std::shared_ptr<Impl> impl_;
 };

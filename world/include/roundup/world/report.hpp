@@ -1,0 +1,108 @@
+// The run record and its outputs (DESIGN.md "Metrics of a run"): the
+// World collects a RunRecord; these functions turn it into summary.json,
+// trajectories.csv, obstacles.csv, events.ndjson and trajectories.svg.
+// Pure, no DDS; tools can also call them on a record of their own.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "roundup/common/messages.hpp"
+#include "roundup/common/params.hpp"
+#include "roundup/world/world.hpp"
+
+namespace roundup::world {
+
+/// Per-UAV counters of one run (mission UAVs and targets).
+struct UavStats {
+  int id = 0;
+  Role role = Role::Mission;
+  double path_length = 0;      ///< m, distance actually flown
+  double turning = 0;          ///< rad, sum of |omega| * dt (the "smoothness": lower is smoother)
+  int64_t stale_commands = 0;  ///< ticks integrated with a held (absent or old) command
+  int64_t saturated_commands = 0;  ///< commands clipped to v_max / v / r_min
+  int64_t wall_contacts = 0;       ///< ticks on which the body was clamped into the arena
+  int64_t switches = 0;            ///< allocation switches (mission UAVs)
+};
+
+/// A completed capture, for the figure and the summary.
+struct CaptureMark {
+  int target_id = 0;
+  int64_t tick = 0;
+  double time = 0;      ///< s
+  Vec2 position{0, 0};  ///< target position at the capture
+  std::vector<int> pursuers;
+};
+
+/// Collisions by kind, one per contact episode.
+struct CollisionCounts {
+  int64_t uav_uav = 0;
+  int64_t uav_target = 0;
+  int64_t uav_obstacle = 0;
+  int64_t target_obstacle = 0;
+  int64_t target_target = 0;
+  int64_t total() const {
+    return uav_uav + uav_target + uav_obstacle + target_obstacle + target_target;
+  }
+};
+
+/// Claim agreement: a tick is checked when every mission UAV live at that
+/// tick sent a claim for it; it agrees when all allocation digests are equal
+/// and no (cluster, slot) is claimed twice.
+struct ClaimAgreement {
+  int64_t claims_received = 0;
+  int64_t ticks_with_claims = 0;
+  int64_t ticks_checked = 0;
+  int64_t ticks_agreed = 0;
+  int64_t digest_mismatch_ticks = 0;
+  int64_t slot_conflict_ticks = 0;
+};
+
+struct RunRecord {
+  static constexpr double kNone = std::numeric_limits<double>::infinity();
+
+  Params params;
+  int64_t ticks = 0;
+  double sim_time = 0;  ///< s
+  MissionState state = MissionState::Running;
+  std::string reason;                     ///< "all targets captured", "collision", "timeout", ...
+  std::string failure_detail;             ///< one line naming what failed, empty on success
+  std::optional<double> time_to_roundup;  ///< s
+  std::map<int, std::optional<double>> capture_time;  ///< target id -> first capture, s
+  CollisionCounts collisions;
+  double min_clearance_uav_uav = kNone;       ///< m, surface to surface
+  double min_clearance_uav_target = kNone;    ///< m
+  double min_clearance_uav_obstacle = kNone;  ///< m
+  std::vector<UavStats> uavs;                 ///< ascending id
+  ClaimAgreement agreement;
+  std::vector<int> uavs_lost;
+  std::vector<int> uavs_removed;
+  std::vector<Body> bodies;                          ///< final state
+  std::vector<Obstacle> obstacles;                   ///< final state
+  std::map<int, std::vector<Vec2>> obstacle_tracks;  ///< dynamic obstacle id -> position per tick
+  std::vector<TrajectoryRow> rows;
+  std::vector<Event> events;
+  std::vector<CaptureMark> captures;
+  std::map<std::string, std::string> extra;  ///< key -> JSON text, merged into summary.json
+};
+
+/// summary.json's content (pretty-printed JSON object).
+std::string summary_json(const RunRecord& r);
+/// trajectories.csv: `tick,time,id,role,x,y,heading,v,assigned_target`.
+std::string trajectories_csv(const RunRecord& r);
+/// obstacles.csv: `tick,time,id,kind,x,y,radius` (static at tick 0, dynamic every tick).
+std::string obstacles_csv(const RunRecord& r);
+/// events.ndjson: one object per line (tick, time, kind, uav_id + detail fields).
+std::string events_ndjson(const RunRecord& r);
+/// The figure in the main paper's style: (a) the roundup process, (b) its
+/// Bezier-smoothed paths, side by side.
+std::string trajectories_svg(const RunRecord& r);
+/// Writes the files above into `dir` (created if needed); throws
+/// std::runtime_error naming the file that could not be written.
+void write_run_outputs(const RunRecord& r, const std::string& dir);
+
+}  // namespace roundup::world

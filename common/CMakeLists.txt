@@ -11,7 +11,9 @@ roundup_warnings(roundup_common)
 add_library(roundup_dds STATIC
   src/dds_node.cpp
   src/dds_convert.cpp
-  src/logging.cpp)
+  src/logging.cpp
+  src/process.cpp
+  src/session.cpp)
 target_include_directories(roundup_dds PUBLIC include)
 target_link_libraries(roundup_dds PUBLIC roundup_common roundup_idl spdlog::spdlog Threads::Threads)
 roundup_warnings(roundup_dds)

@@ -1,6 +1,7 @@
 # idl/*.idl -> C++ by fastddsgen at build time, with type objects so generic
 # DDS tools (and content filters) can discover the types. Nothing generated
-# is committed. Files are listed explicitly, never globbed.
+# is committed. Files are listed explicitly, never globbed. One generator
+# behaviour is patched after generation (patch_typeobject.cmake says why).
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(ROUNDUP_IDL_FILES ${CMAKE_CURRENT_SOURCE_DIR}/roundup.idl)
@@ -18,11 +19,14 @@ endfunction()
 set(generated "")
 foreach(idl ${ROUNDUP_IDL_FILES})
   roundup_idl_outputs(outs ${idl})
+  get_filename_component(stem ${idl} NAME_WE)
   add_custom_command(
     OUTPUT ${outs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
     COMMAND ${FASTDDSGEN} -typeobject -replace -cs -d ${gen_dir} ${idl}
-    DEPENDS ${idl}
+    COMMAND ${CMAKE_COMMAND} -DFILE=${gen_dir}/${stem}TypeObject.cxx -DSTEM=${stem}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/patch_typeobject.cmake
+    DEPENDS ${idl} ${CMAKE_CURRENT_SOURCE_DIR}/patch_typeobject.cmake
     COMMENT "fastddsgen ${idl}"
     VERBATIM)
   list(APPEND generated ${outs})

@@ -1,1 +1,242 @@
-// placeholder: being written
+#include "roundup/agent/agent_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "roundup.h"
+#include "roundup/agent/decision.hpp"
+#include "roundup/common/dds_convert.hpp"
+#include "roundup/common/process.hpp"
+#include "roundup/common/session.hpp"
+
+namespace roundup::agent {
+
+using dds::TopicKind;
+using steady = std::chrono::steady_clock;
+
+AgentApp::AgentApp(const AgentOptions& opt) : opt_(opt) {
+  dds::NodeOptions no;
+  no.domain = opt.domain;
+  no.name = dds::participant_name("agent", opt.id);
+  node_ = std::make_unique<dds::Node>(no);
+}
+
+void AgentApp::stop() {
+  stop_.store(true);
+  node_->wake();
+}
+
+namespace {
+
+// Messages of one peer, by tick (the last few only).
+template <class T>
+struct ByTick {
+  std::map<int64_t, T> items;
+  void put(const T& v) {
+    items[v.tick] = v;
+    while (items.size() > 8) items.erase(items.begin());
+  }
+  const T* at(int64_t tick) const {
+    auto it = items.find(tick);
+    return it == items.end() ? nullptr : &it->second;
+  }
+  const T* latest_at_or_before(int64_t tick) const {
+    auto it = items.upper_bound(tick);
+    if (it == items.begin()) return nullptr;
+    return &std::prev(it)->second;
+  }
+};
+
+}  // namespace
+
+int AgentApp::run() {
+  dds::Node& node = *node_;
+  auto* scenario_r = node.reader(TopicKind::Scenario);
+  auto* clock_r = node.reader(TopicKind::Clock);
+  auto* sensor_r = node.reader(TopicKind::Sensor, opt_.id);
+  auto* perception_r = node.reader(TopicKind::Perception);
+  auto* claim_r = node.reader(TopicKind::Claim);
+  auto* command_w = node.writer(TopicKind::Command);
+  auto* perception_w = node.writer(TopicKind::Perception);
+  auto* claim_w = node.writer(TopicKind::Claim);
+
+  const auto t_start = steady::now();
+  auto info = dds::wait_for_scenario(node, scenario_r, opt_.startup_timeout, stop_);
+  if (!info) {
+    if (stop_) return kExitSuccess;
+    spdlog::error("no scenario on domain {} within {:.0f} s: is roundup-world running on this domain?",
+                  opt_.domain, opt_.startup_timeout);
+    return kExitPeerLost;
+  }
+  const Params& p = info->params;
+  const auto in_roster = std::find_if(info->roster.begin(), info->roster.end(), [&](const RosterEntry& e) {
+    return e.uav_id == opt_.id && e.role == Role::Mission;
+  });
+  if (in_roster == info->roster.end()) {
+    spdlog::error("uav {} is not a mission UAV of scenario '{}' (it has mission UAVs 1..{})", opt_.id,
+                  p.name, p.uav.count);
+    return kExitBadInput;
+  }
+  const int n_mission = p.uav.count;
+  spdlog::info("scenario '{}' (seed {}, {} clock, method {}): uav {} of {} mission UAVs", p.name, p.seed,
+               to_string(p.clock), to_string(p.method), opt_.id, n_mission);
+
+  // Discovery: every mission UAV's perception/claim (own included), the
+  // world's sensor and clock writers, and the world's command reader.
+  const auto discovered = [&] {
+    return dds::matched(perception_r) >= n_mission && dds::matched(claim_r) >= n_mission &&
+           dds::matched(perception_w) >= n_mission && dds::matched(claim_w) >= n_mission &&
+           dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 && dds::matched(command_w) >= 1;
+  };
+  const double left = opt_.startup_timeout - std::chrono::duration<double>(steady::now() - t_start).count();
+  if (!dds::wait_until(node, discovered, left, stop_)) {
+    if (stop_) return kExitSuccess;
+    spdlog::error("discovery incomplete after {:.0f} s: matched {} of {} peers' perception writers, "
+                  "world sensor writer {}, clock {}",
+                  opt_.startup_timeout, dds::matched(perception_r), n_mission, dds::matched(sensor_r),
+                  dds::matched(clock_r));
+    return kExitPeerLost;
+  }
+  spdlog::info("discovered every peer in {:.3f} s", std::chrono::duration<double>(steady::now() - t_start).count());
+  {
+    msg::Command hello = dds::to_msg(Command{opt_.id, -1, 0.0, 0.0});
+    command_w->write(&hello);
+  }
+
+  AgentCore core(opt_.id, p);
+  std::map<int64_t, std::vector<int>> clocks;  // tick -> live ids
+  std::map<int64_t, SensorFrame> frames;
+  std::map<int, ByTick<Perception>> perceptions;
+  std::map<int, ByTick<Claim>> claims;
+  std::set<int> warned_late;
+  bool finished = false;
+  std::optional<steady::time_point> world_lost_at;
+  steady::time_point frame_arrived{};  // when the oldest pending frame arrived
+  std::vector<double> compute_ms;
+  std::vector<msg::Clock> clock_in;
+  std::vector<msg::SensorFrame> sensor_in;
+  std::vector<msg::Perception> perception_in;
+  std::vector<msg::Claim> claim_in;
+  const bool lockstep = p.clock == ClockMode::Lockstep;
+  // Peers' messages are only needed once this UAV's frame is there: they
+  // wake the loop only while it waits for a late peer.
+  bool peers_wake = false;
+  const auto wake_on_peers = [&](bool on) {
+    if (on == peers_wake) return;
+    node.set_wakeup(perception_r, on);
+    node.set_wakeup(claim_r, on);
+    peers_wake = on;
+  };
+  wake_on_peers(false);
+
+  while (!stop_.load()) {
+    clock_in.clear();
+    sensor_in.clear();
+    perception_in.clear();
+    claim_in.clear();
+    dds::take_all(clock_r, clock_in);
+    dds::take_all(sensor_r, sensor_in);
+    dds::take_all(perception_r, perception_in);
+    dds::take_all(claim_r, claim_in);
+    for (const auto& c : clock_in) {
+      if (c.finished()) finished = true;
+      clocks[c.tick()] = std::vector<int>(c.live_ids().begin(), c.live_ids().end());
+      while (clocks.size() > 8) clocks.erase(clocks.begin());
+    }
+    for (const auto& m : sensor_in) {
+      frames[m.tick()] = dds::from_msg(m);
+      if (frames.size() == 1) frame_arrived = steady::now();
+    }
+    for (const auto& m : perception_in) perceptions[m.uav_id()].put(dds::from_msg(m));
+    for (const auto& m : claim_in) claims[m.uav_id()].put(dds::from_msg(m));
+    for (const auto& ev : node.take_peer_events()) {
+      if (ev.name == dds::participant_name("world") && ev.kind != dds::PeerEvent::Discovered) {
+        spdlog::warn("the world process left the domain ({}); stopping commands",
+                     ev.kind == dds::PeerEvent::Dropped ? "lease expired" : "it exited");
+        world_lost_at = steady::now();
+      } else if (ev.kind == dds::PeerEvent::Dropped) {
+        spdlog::info("peer {} lost (lease expired)", ev.name);
+      }
+    }
+    if (finished) {
+      spdlog::info("the world ended the run");
+      break;
+    }
+    if (world_lost_at &&
+        std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
+      spdlog::error("no world for {:.1f} s: exiting", opt_.world_lost_exit);
+      return kExitPeerLost;
+    }
+
+    // Realtime: act on the newest frame only; lockstep: on each in order.
+    if (!lockstep && frames.size() > 1) frames.erase(frames.begin(), std::prev(frames.end()));
+    bool acted = false;
+    if (!frames.empty()) {
+      const SensorFrame& frame = frames.begin()->second;
+      const int64_t k = frame.tick;
+      auto clock_it = clocks.find(k);
+      if (clock_it == clocks.end() && !lockstep && !clocks.empty()) clock_it = std::prev(clocks.end());
+      if (clock_it != clocks.end()) {
+        const std::vector<int>& live = clock_it->second;
+        // Lockstep: wait for every live peer's tick k-1 messages, at most peer_wait.
+        bool complete = true;
+        if (lockstep && k > 0) {
+          for (int id : live) {
+            if (id == opt_.id || is_target_id(id)) continue;
+            if (!perceptions[id].at(k - 1) || !claims[id].at(k - 1)) complete = false;
+          }
+        }
+        const double waited = std::chrono::duration<double>(steady::now() - frame_arrived).count();
+        if (complete || !lockstep || waited >= p.runtime.peer_wait) {
+          DecisionInput in;
+          in.frame = frame;
+          in.live_ids = live;
+          for (int id : live) {
+            if (id == opt_.id || is_target_id(id)) continue;
+            const Perception* pe = perceptions[id].latest_at_or_before(k - 1);
+            const Claim* cl = claims[id].latest_at_or_before(k - 1);
+            if ((!pe || pe->tick != k - 1) && k > 0 && lockstep && warned_late.insert(id).second)
+              spdlog::warn("tick {}: uav {}'s perception of tick {} did not arrive within {:.1f} s; "
+                           "using its latest (warned once per peer)",
+                           k, id, k - 1, p.runtime.peer_wait);
+            if (pe) in.peer_perceptions.push_back(*pe);
+            if (cl) in.peer_claims.push_back(*cl);
+          }
+          const auto t0 = steady::now();
+          const DecisionOutput out = core.step(in);
+          compute_ms.push_back(std::chrono::duration<double, std::milli>(steady::now() - t0).count());
+          msg::Perception pm = dds::to_msg(out.perception);
+          msg::Claim cm = dds::to_msg(out.claim);
+          msg::Command cmd = dds::to_msg(out.command);
+          perception_w->write(&pm);
+          claim_w->write(&cm);
+          command_w->write(&cmd);
+          frames.erase(frames.begin());
+          if (!frames.empty()) frame_arrived = steady::now();
+          acted = true;
+        }
+      }
+    }
+    if (acted) {
+      wake_on_peers(false);
+      continue;
+    }
+    wake_on_peers(!frames.empty());
+    // Event-driven: new samples or a peer event wake us; the timeout only
+    // bounds the lockstep wait for a late peer.
+    node.wait(std::chrono::milliseconds(frames.empty() ? 100 : 5));
+  }
+
+  if (!compute_ms.empty()) {
+    std::sort(compute_ms.begin(), compute_ms.end());
+    spdlog::info("{} decisions, compute per tick p50 {:.3f} ms, p99 {:.3f} ms", compute_ms.size(),
+                 compute_ms[compute_ms.size() / 2], compute_ms[compute_ms.size() * 99 / 100]);
+  }
+  return kExitSuccess;
+}
+
+}  // namespace roundup::agent

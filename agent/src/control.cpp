@@ -22,6 +22,9 @@ constexpr double kMaxRepulsion = 1e3;
 constexpr double kMinDistance = 1e-3;
 /// Below this norm a desired velocity has no direction, m/s.
 constexpr double kTiny = 1e-9;
+// m/s: how fast a moving thing's position may drift from its constant-
+// velocity prediction in the safety roll-out.
+constexpr double kUnsureSpeed = 1.0;
 
 /// (14) magnitude beta * (D_max - d)^2 / d^3 for a surface distance d
 /// (floored), zero at or beyond D_max, capped at kMaxRepulsion.
@@ -159,7 +162,9 @@ ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, cons
   ControlTerms t;
   const Vec2& x = in.position;
 
-  if (in.has_goal) t.attraction = slot_attraction(x, in.goal, cp.k_att);  // (8)
+  // (8), plus the slot's own velocity fed forward (ours): without it a UAV
+  // tracking a slot that moves at v lags v / k_att behind it.
+  if (in.has_goal) t.attraction = slot_attraction(x, in.goal, cp.k_att) + in.goal_velocity;
   t.swarm = swarm_term(in.swarm, cp);                                       // (18)
 
   // (10)-(11) distances to the sensed UAVs; (12) for the nearest with mu1,
@@ -230,6 +235,23 @@ ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, cons
       if (dist_c < kTiny) continue;
       limit(dist_c - o.radius - keep, u.dot(los / dist_c));
     }
+    // Mission UAVs and targets nearby, as small obstacles (Cao applies the
+    // braking curve between neighbouring UAVs too). Here the closing
+    // direction is the UAV's heading: a unicycle moves along it, and two
+    // UAVs nose to nose must slow down while they turn away.
+    const Vec2 h(std::cos(in.heading), std::sin(in.heading));
+    const auto neighbour_limit = [&](const NeighbourView& nb) {
+      const Vec2 los = nb.position - x;
+      const double dist_c = los.norm();
+      if (dist_c < kTiny) return;
+      const double r = dist_c - 2.0 * up.radius - cp.brake_margin;
+      if (h.dot(los) <= 0.0) return;
+      const double cos_h = h.dot(los / dist_c);
+      t.speed_cap = std::min(t.speed_cap, std::max(safe_braking_speed(r, cp.brake_accel, cp.brake_gain) / cos_h,
+                                                   0.0));
+    };
+    for (const auto& nb : in.uavs) neighbour_limit(nb);
+    for (const auto& nb : in.targets) neighbour_limit(nb);
     limit(x.x() - keep, -u.x());                 // west wall
     limit(arena.width - x.x() - keep, u.x());    // east wall
     limit(x.y() - keep, -u.y());                 // south wall
@@ -239,10 +261,90 @@ ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, cons
   return t;
 }
 
+namespace {
+
+// Smallest clearance (m, beyond radii and margin already subtracted by the
+// caller's threshold) along a constant (v, omega) roll-out.
+double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
+                         const UavParams& up, const ArenaParams& arena) {
+  const double dt = 0.1;
+  const int steps = std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / dt)));
+  Vec2 x = in.position;
+  double th = in.heading;
+  double worst = INFINITY;
+  for (int s = 1; s <= steps; ++s) {
+    th += omega * dt;
+    x += v * dt * Vec2(std::cos(th), std::sin(th));
+    const double t = s * dt;
+    // Moving things may change course within the horizon (dynamic obstacles
+    // redraw their velocity, targets dodge): their clearance shrinks by a
+    // bound that grows with the look-ahead time.
+    for (const auto& o : in.obstacles) {
+      const double unsure = o.velocity.squaredNorm() > 0 ? kUnsureSpeed * t : 0.0;
+      worst = std::min(worst, (x - (o.position + o.velocity * t)).norm() - o.radius - up.radius - unsure);
+    }
+    for (const auto& n : in.uavs)
+      worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
+    for (const auto& n : in.targets)
+      worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
+    worst = std::min({worst, x.x() - up.radius, arena.width - x.x() - up.radius, x.y() - up.radius,
+                      arena.height - x.y() - up.radius});
+  }
+  return worst;
+}
+
+}  // namespace
+
+UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd, const Vec2& desired,
+                              const ControlParams& cp, const UavParams& up, const ArenaParams& arena,
+                              bool* changed) {
+  if (changed) *changed = false;
+  if (cp.safety_horizon <= 0.0) return cmd;
+  if (rollout_clearance(in, cmd.v, cmd.omega, cp, up, arena) >= cp.safety_margin) return cmd;
+  // Two tiers: commands that keep the full margin; if there is none (the
+  // UAV is already inside it), commands that keep a quarter of it, so that
+  // it can creep out along the obstacle instead of freezing at v = 0, where a
+  // unicycle cannot turn; if there is none again, the one with the largest
+  // clearance.
+  UnicycleCommand best = cmd, relaxed = cmd, safest = cmd;
+  double best_cost = INFINITY, relaxed_cost = INFINITY, safest_clear = -INFINITY;
+  for (int iv = 0; iv <= 4; ++iv) {
+    const double v = up.v_max * iv / 4.0;
+    const double w_max = up.r_min > 0 ? v / up.r_min : 0.0;
+    for (int iw = -4; iw <= 4; ++iw) {
+      const double w = w_max * iw / 4.0;
+      const double clear = rollout_clearance(in, v, w, cp, up, arena);
+      // Closest to what the law wanted: the velocity after a quarter of the
+      // horizon against the desired one.
+      const double th = in.heading + w * cp.safety_horizon * 0.25;
+      const double cost = (v * Vec2(std::cos(th), std::sin(th)) - desired).norm();
+      if (clear >= cp.safety_margin && cost < best_cost) {
+        best_cost = cost;
+        best = {v, w};
+      }
+      // Inside the margin, trade closeness to the desired velocity against
+      // the clearance given up (1 m of clearance weighs 4 m/s).
+      const double relaxed_score = cost + 4.0 * (cp.safety_margin - clear);
+      if (clear >= 0.25 * cp.safety_margin && relaxed_score < relaxed_cost) {
+        relaxed_cost = relaxed_score;
+        relaxed = {v, w};
+      }
+      if (clear > safest_clear) {
+        safest_clear = clear;
+        safest = {v, w};
+      }
+    }
+  }
+  if (changed) *changed = true;
+  if (std::isfinite(best_cost)) return best;
+  return std::isfinite(relaxed_cost) ? relaxed : safest;
+}
+
 UnicycleCommand compute_command(const ControlInput& in, const ControlParams& cp,
                                 const UavParams& up, const ArenaParams& arena) {
   const ControlTerms t = compute_terms(in, cp, up, arena);
-  return to_unicycle(t.total, in.heading, t.speed_cap, up, cp);
+  const UnicycleCommand nominal = to_unicycle(t.total, in.heading, t.speed_cap, up, cp);
+  return safety_filter(in, nominal, t.total, cp, up, arena);
 }
 
 }  // namespace roundup::agent

@@ -1,1 +1,173 @@
-// placeholder: being written
+#include "roundup/common/dds_convert.hpp"
+
+namespace roundup::dds {
+
+namespace {
+
+msg::Vec2 v2(const Vec2& v) {
+  msg::Vec2 m;
+  m.x(v.x());
+  m.y(v.y());
+  return m;
+}
+Vec2 v2(const msg::Vec2& m) { return Vec2(m.x(), m.y()); }
+
+msg::Detection det(const Detection& d) {
+  msg::Detection m;
+  m.uav_id(static_cast<uint16_t>(d.uav_id));
+  m.position(v2(d.position));
+  m.velocity(v2(d.velocity));
+  return m;
+}
+Detection det(const msg::Detection& m) { return Detection{m.uav_id(), v2(m.position()), v2(m.velocity())}; }
+
+}  // namespace
+
+msg::SensorFrame to_msg(const SensorFrame& f) {
+  msg::SensorFrame m;
+  m.uav_id(static_cast<uint16_t>(f.uav_id));
+  m.tick(f.tick);
+  m.sim_time_ns(f.sim_time_ns);
+  m.position(v2(f.position));
+  m.heading(f.heading);
+  m.speed(f.speed);
+  for (const auto& d : f.targets) m.targets().push_back(det(d));
+  for (const auto& d : f.uavs) m.uavs().push_back(det(d));
+  for (const auto& o : f.obstacles) {
+    msg::ObstacleDetection od;
+    od.obstacle_id(static_cast<uint16_t>(o.obstacle_id));
+    od.position(v2(o.position));
+    od.velocity(v2(o.velocity));
+    od.radius(o.radius);
+    od.dynamic(o.dynamic);
+    m.obstacles().push_back(od);
+  }
+  return m;
+}
+
+SensorFrame from_msg(const msg::SensorFrame& m) {
+  SensorFrame f;
+  f.uav_id = m.uav_id();
+  f.tick = m.tick();
+  f.sim_time_ns = m.sim_time_ns();
+  f.position = v2(m.position());
+  f.heading = m.heading();
+  f.speed = m.speed();
+  for (const auto& d : m.targets()) f.targets.push_back(det(d));
+  for (const auto& d : m.uavs()) f.uavs.push_back(det(d));
+  for (const auto& o : m.obstacles())
+    f.obstacles.push_back(ObstacleDetection{o.obstacle_id(), v2(o.position()), v2(o.velocity()),
+                                            o.radius(), o.dynamic()});
+  return f;
+}
+
+msg::Command to_msg(const Command& c) {
+  msg::Command m;
+  m.uav_id(static_cast<uint16_t>(c.uav_id));
+  m.tick(c.tick);
+  m.v(c.v);
+  m.omega(c.omega);
+  return m;
+}
+Command from_msg(const msg::Command& m) { return Command{m.uav_id(), m.tick(), m.v(), m.omega()}; }
+
+msg::Perception to_msg(const Perception& p) {
+  msg::Perception m;
+  m.uav_id(static_cast<uint16_t>(p.uav_id));
+  m.tick(p.tick);
+  m.position(v2(p.position));
+  m.heading(p.heading);
+  for (const auto& t : p.targets) {
+    msg::TargetObservation o;
+    o.target_id(static_cast<uint16_t>(t.target_id));
+    o.stamp_tick(t.stamp_tick);
+    o.position(v2(t.position));
+    o.velocity(v2(t.velocity));
+    m.targets().push_back(o);
+  }
+  return m;
+}
+
+Perception from_msg(const msg::Perception& m) {
+  Perception p;
+  p.uav_id = m.uav_id();
+  p.tick = m.tick();
+  p.position = v2(m.position());
+  p.heading = m.heading();
+  for (const auto& o : m.targets())
+    p.targets.push_back(TargetObservation{o.target_id(), o.stamp_tick(), v2(o.position()), v2(o.velocity())});
+  return p;
+}
+
+msg::Claim to_msg(const Claim& c) {
+  msg::Claim m;
+  m.uav_id(static_cast<uint16_t>(c.uav_id));
+  m.tick(c.tick);
+  m.version(c.version);
+  m.input_digest(c.input_digest);
+  m.allocation_digest(c.allocation_digest);
+  m.target_id(c.target_id);
+  m.cluster(c.cluster);
+  m.slot(c.slot);
+  m.slot_position(v2(c.slot_position));
+  m.cost(c.cost);
+  m.escape_mode(c.escape_mode);
+  return m;
+}
+
+Claim from_msg(const msg::Claim& m) {
+  Claim c;
+  c.uav_id = m.uav_id();
+  c.tick = m.tick();
+  c.version = m.version();
+  c.input_digest = m.input_digest();
+  c.allocation_digest = m.allocation_digest();
+  c.target_id = m.target_id();
+  c.cluster = m.cluster();
+  c.slot = m.slot();
+  c.slot_position = v2(m.slot_position());
+  c.cost = m.cost();
+  c.escape_mode = m.escape_mode();
+  return c;
+}
+
+msg::Event to_msg(const Event& e) {
+  msg::Event m;
+  m.tick(e.tick);
+  m.sim_time_ns(e.sim_time_ns);
+  m.kind(e.kind.substr(0, 32));
+  m.uav_id(e.uav_id);
+  m.detail(e.detail);
+  return m;
+}
+Event from_msg(const msg::Event& m) {
+  return Event{m.tick(), m.sim_time_ns(), m.kind().to_string(), m.uav_id(), m.detail()};
+}
+
+msg::Status to_msg(const Status& s) {
+  msg::Status m;
+  m.tick(s.tick);
+  m.mission_state(static_cast<uint8_t>(s.state));
+  for (const auto& t : s.targets) {
+    msg::TargetStatus ts;
+    ts.target_id(static_cast<uint16_t>(t.target_id));
+    ts.captured(t.captured);
+    ts.landed(t.landed);
+    ts.captured_tick(t.captured_tick);
+    m.targets().push_back(ts);
+  }
+  m.reason(s.reason.substr(0, 128));
+  return m;
+}
+
+Status from_msg(const msg::Status& m) {
+  Status s;
+  s.tick = m.tick();
+  s.state = static_cast<MissionState>(m.mission_state());
+  for (const auto& t : m.targets())
+    s.targets.push_back(TargetStatus{t.target_id(), t.captured(), t.landed(), t.captured_tick()});
+  s.reason = m.reason().to_string();
+  return s;
+}
+
+}  // namespace roundup::dds

@@ -1,1 +1,366 @@
-// placeholder: being written
+#include "roundup/common/dds_node.hpp"
+
+#include <stdexcept>
+
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/IContentFilter.hpp>
+#include <fastdds/dds/topic/IContentFilterFactory.hpp>
+
+#include "roundupPubSubTypes.h"
+#include "roundupTypeObject.h"
+
+namespace roundup::dds {
+
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+
+const char* topic_name(TopicKind k) {
+  switch (k) {
+    case TopicKind::Scenario: return "roundup/scenario";
+    case TopicKind::Clock: return "roundup/clock";
+    case TopicKind::Sensor: return "roundup/sensor";
+    case TopicKind::Command: return "roundup/command";
+    case TopicKind::State: return "roundup/state";
+    case TopicKind::Perception: return "roundup/perception";
+    case TopicKind::Claim: return "roundup/claim";
+    case TopicKind::Event: return "roundup/event";
+    case TopicKind::Status: return "roundup/status";
+  }
+  return "roundup/unknown";
+}
+
+const std::vector<TopicKind>& all_topics() {
+  static const std::vector<TopicKind> all = {
+      TopicKind::Scenario, TopicKind::Clock,      TopicKind::Sensor,
+      TopicKind::Command,  TopicKind::State,      TopicKind::Perception,
+      TopicKind::Claim,    TopicKind::Event,      TopicKind::Status};
+  return all;
+}
+
+namespace {
+
+Duration_t to_duration(double s) {
+  const auto sec = static_cast<int32_t>(s);
+  return Duration_t(sec, static_cast<uint32_t>((s - sec) * 1e9));
+}
+
+fdds::TypeSupport type_support(TopicKind k) {
+  using namespace roundup::msg;
+  switch (k) {
+    case TopicKind::Scenario: return fdds::TypeSupport(new ScenarioPubSubType());
+    case TopicKind::Clock: return fdds::TypeSupport(new ClockPubSubType());
+    case TopicKind::Sensor: return fdds::TypeSupport(new SensorFramePubSubType());
+    case TopicKind::Command: return fdds::TypeSupport(new CommandPubSubType());
+    case TopicKind::State: return fdds::TypeSupport(new StatePubSubType());
+    case TopicKind::Perception: return fdds::TypeSupport(new PerceptionPubSubType());
+    case TopicKind::Claim: return fdds::TypeSupport(new ClaimPubSubType());
+    case TopicKind::Event: return fdds::TypeSupport(new EventPubSubType());
+    case TopicKind::Status: return fdds::TypeSupport(new StatusPubSubType());
+  }
+  throw std::logic_error("unknown topic kind");
+}
+
+bool keyed(TopicKind k) {
+  return k == TopicKind::Sensor || k == TopicKind::Command || k == TopicKind::State ||
+         k == TopicKind::Perception || k == TopicKind::Claim;
+}
+
+// DESIGN.md "Topics": reliability, durability and history of each topic.
+// Keyed topics size max_instances from the roster (Fast DDS defaults to 10
+// instances per reader, which silently drops the 11th UAV).
+struct TopicQos {
+  bool reliable = true;
+  bool transient_local = false;
+  bool keep_all = false;
+  int depth = 1;         // writer side, per instance
+  int reader_depth = 1;  // reader side, per instance
+};
+
+TopicQos topic_qos(TopicKind k) {
+  TopicQos q;
+  switch (k) {
+    case TopicKind::Scenario:
+    case TopicKind::Status: q.transient_local = true; break;
+    case TopicKind::Event:
+      q.transient_local = true;
+      q.keep_all = true;
+      break;
+    case TopicKind::State: q.reliable = false; break;
+    case TopicKind::Perception:
+    case TopicKind::Claim:
+      // Writers keep the last sample per UAV as designed. Readers keep 4:
+      // in lockstep a peer may publish tick k+1 before this reader has taken
+      // tick k, and the decision of tick k+1 needs exactly tick k.
+      q.reader_depth = 4;
+      break;
+    default: break;
+  }
+  return q;
+}
+
+template <class Q>
+void apply_common(Q& qos, const TopicQos& q, int max_uavs, bool key, int depth) {
+  qos.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = q.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  if (q.keep_all) {
+    qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    qos.resource_limits().max_samples = 200000;
+    qos.resource_limits().max_instances = 1;
+    qos.resource_limits().max_samples_per_instance = 200000;
+    qos.resource_limits().allocated_samples = 64;
+  } else {
+    qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = depth;
+    const int instances = key ? max_uavs : 1;
+    qos.resource_limits().max_instances = instances;
+    qos.resource_limits().max_samples_per_instance = depth;
+    qos.resource_limits().max_samples = instances * depth;
+    qos.resource_limits().allocated_samples = std::min(instances * depth, 64);
+  }
+  // Samples vary a lot in size (sensor frames, the scenario text): allocate
+  // payloads on demand instead of preallocating the type's maximum size.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  qos.data_sharing().off();
+}
+
+// The content filter of the sensor readers: "uav_id = %0". Fast DDS's
+// default SQL filter deserializes every sample into DynamicData for every
+// reader, which cost ~100 ms per tick for 12 readers of sensor frames; all
+// our keyed types start with `@key uint16 uav_id`, so this filter reads
+// those two bytes of the serialized payload. Every roundup participant
+// registers it, so filtering happens on the writer side.
+constexpr const char* kUavIdFilter = "ROUNDUP_UAV_ID";
+
+class UavIdFilter final : public fdds::IContentFilter {
+ public:
+  explicit UavIdFilter(uint16_t id) : id_(id) {}
+  void set(uint16_t id) { id_ = id; }
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
+    if (payload.length < 6) return true;
+    const uint8_t kind = payload.data[1];  // representation identifier, low byte
+    std::size_t offset = 4;                // XCDR1 / PLAIN_CDR2: first member right after the header
+    if (kind == 0x08 || kind == 0x09) offset = 8;  // DELIMIT_CDR2: a 4-byte DHEADER first
+    else if (kind > 0x09) return true;              // unknown representation: let it through
+    if (payload.length < offset + 2) return true;
+    const bool little = (kind & 1) != 0;
+    const uint16_t v = little ? static_cast<uint16_t>(payload.data[offset] | (payload.data[offset + 1] << 8))
+                              : static_cast<uint16_t>((payload.data[offset] << 8) | payload.data[offset + 1]);
+    return v == id_;
+  }
+
+ private:
+  uint16_t id_;
+};
+
+class UavIdFilterFactory : public fdds::IContentFilterFactory {
+ public:
+  ReturnCode_t create_content_filter(const char*, const char*, const fdds::TopicDataType*,
+                                     const char* expression, const ParameterSeq& params,
+                                     fdds::IContentFilter*& instance) override {
+    if (params.length() != 1) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    unsigned long id = 0;
+    try {
+      id = std::stoul(std::string(params[0]));
+    } catch (...) {
+      return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    }
+    if (id > 0xFFFF) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    if (expression == nullptr && instance != nullptr) {  // parameters update
+      static_cast<UavIdFilter*>(instance)->set(static_cast<uint16_t>(id));
+      return ReturnCode_t::RETCODE_OK;
+    }
+    instance = new UavIdFilter(static_cast<uint16_t>(id));
+    return ReturnCode_t::RETCODE_OK;
+  }
+  ReturnCode_t delete_content_filter(const char*, fdds::IContentFilter* instance) override {
+    delete static_cast<UavIdFilter*>(instance);
+    return ReturnCode_t::RETCODE_OK;
+  }
+};
+
+UavIdFilterFactory& uav_id_filter_factory() {
+  static UavIdFilterFactory f;
+  return f;
+}
+
+}  // namespace
+
+Node::Node(const NodeOptions& opt) : opt_(opt) {
+  registerroundupTypes();
+  fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
+  pqos.name(opt.name);
+  auto& disc = pqos.wire_protocol().builtin.discovery_config;
+  // Short lease so that a killed peer is dropped in ~lease_s (DESIGN.md).
+  disc.leaseDuration = to_duration(opt.lease_s);
+  disc.leaseDuration_announcementperiod = to_duration(opt.lease_s / 3.0);
+  disc.initial_announcements.count = 10;
+  disc.initial_announcements.period = to_duration(0.05);
+  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      opt.domain, pqos, this, fdds::StatusMask::none());
+  if (!participant_)
+    throw std::runtime_error("cannot create a DDS participant on domain " +
+                             std::to_string(opt.domain));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    throw std::runtime_error("cannot create the DDS publisher/subscriber");
+  }
+  if (participant_->register_content_filter_factory(kUavIdFilter, &uav_id_filter_factory()) !=
+      ReturnCode_t::RETCODE_OK) {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    throw std::runtime_error("cannot register the uav_id content filter");
+  }
+  waitset_.attach_condition(guard_);
+}
+
+Node::~Node() {
+  if (!participant_) return;
+  for (auto* r : readers_) waitset_.detach_condition(r->get_statuscondition());  // no-op if not attached
+  waitset_.detach_condition(guard_);
+  participant_->set_listener(nullptr);
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Node::topic(TopicKind k) {
+  auto it = topics_.find(k);
+  if (it != topics_.end()) return it->second;
+  fdds::TypeSupport ts = type_support(k);
+  if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(std::string("cannot register the type of ") + topic_name(k));
+  fdds::Topic* t = participant_->create_topic(topic_name(k), ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error(std::string("cannot create topic ") + topic_name(k));
+  topics_[k] = t;
+  return t;
+}
+
+fdds::DataWriter* Node::writer(TopicKind k) {
+  auto it = writers_.find(k);
+  if (it != writers_.end()) return it->second;
+  const TopicQos q = topic_qos(k);
+  fdds::DataWriterQos wqos = fdds::DATAWRITER_QOS_DEFAULT;
+  apply_common(wqos, q, opt_.max_uavs, keyed(k), q.depth);
+  wqos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  fdds::DataWriter* w = publisher_->create_datawriter(topic(k), wqos);
+  if (!w) throw std::runtime_error(std::string("cannot create a writer on ") + topic_name(k));
+  writers_[k] = w;
+  return w;
+}
+
+fdds::DataReader* Node::reader(TopicKind k, int filter_id) {
+  const TopicQos q = topic_qos(k);
+  fdds::DataReaderQos rqos = fdds::DATAREADER_QOS_DEFAULT;
+  apply_common(rqos, q, opt_.max_uavs, keyed(k), q.reader_depth);
+  fdds::TopicDescription* desc = topic(k);
+  if (filter_id >= 0) {
+    // DESIGN.md: a reader takes only its own id (content-filtered topic).
+    const std::string name = std::string(topic_name(k)) + "/uav_" + std::to_string(filter_id);
+    desc = participant_->create_contentfilteredtopic(name, topic(k), "uav_id = %0",
+                                                     {std::to_string(filter_id)}, kUavIdFilter);
+    if (!desc) throw std::runtime_error("cannot create content-filtered topic " + name);
+  }
+  fdds::DataReader* r = subscriber_->create_datareader(desc, rqos);
+  if (!r) throw std::runtime_error(std::string("cannot create a reader on ") + topic_name(k));
+  r->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+  waitset_.attach_condition(r->get_statuscondition());
+  readers_.push_back(r);
+  return r;
+}
+
+void Node::set_wakeup(fdds::DataReader* r, bool wake) {
+  if (wake)
+    waitset_.attach_condition(r->get_statuscondition());
+  else
+    waitset_.detach_condition(r->get_statuscondition());
+}
+
+void Node::wait(std::chrono::duration<double> timeout) {
+  fdds::ConditionSeq active;
+  const double s = std::max(0.0, timeout.count());
+  waitset_.wait(active, to_duration(s));
+  guard_.set_trigger_value(false);
+}
+
+void Node::wake() { guard_.set_trigger_value(true); }
+
+std::vector<PeerEvent> Node::take_peer_events() {
+  std::lock_guard<std::mutex> lk(peers_mu_);
+  std::vector<PeerEvent> out;
+  out.swap(peer_events_);
+  return out;
+}
+
+std::vector<std::string> Node::peers() const {
+  std::lock_guard<std::mutex> lk(peers_mu_);
+  std::vector<std::string> out;
+  for (const auto& [name, n] : peers_)
+    if (n > 0) out.push_back(name);
+  return out;
+}
+
+void Node::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscoveryInfo&& info) {
+  // Listener callbacks only copy data and notify (STYLE.md).
+  PeerEvent ev{PeerEvent::Discovered, info.info.m_participantName.to_string()};
+  {
+    std::lock_guard<std::mutex> lk(peers_mu_);
+    switch (info.status) {
+      case ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
+        ev.kind = PeerEvent::Discovered;
+        peers_[ev.name]++;
+        break;
+      case ParticipantDiscoveryInfo::REMOVED_PARTICIPANT:
+        ev.kind = PeerEvent::Removed;
+        peers_[ev.name]--;
+        break;
+      case ParticipantDiscoveryInfo::DROPPED_PARTICIPANT:
+        ev.kind = PeerEvent::Dropped;
+        peers_[ev.name]--;
+        break;
+      default: return;
+    }
+    peer_events_.push_back(ev);
+  }
+  wake();
+}
+
+int matched(fdds::DataWriter* w) {
+  fdds::PublicationMatchedStatus st;
+  w->get_publication_matched_status(st);
+  return st.current_count;
+}
+
+int matched(fdds::DataReader* r) {
+  fdds::SubscriptionMatchedStatus st;
+  r->get_subscription_matched_status(st);
+  return st.current_count;
+}
+
+std::string participant_name(const std::string& role, int id) {
+  return id >= 0 ? "roundup-" + role + "-" + std::to_string(id) : "roundup-" + role;
+}
+
+bool parse_participant_name(const std::string& name, std::string& role, int& id) {
+  const std::string prefix = "roundup-";
+  if (name.rfind(prefix, 0) != 0) return false;
+  const std::string rest = name.substr(prefix.size());
+  const auto dash = rest.find('-');
+  role = rest.substr(0, dash);
+  id = -1;
+  if (dash != std::string::npos) {
+    try {
+      id = std::stoi(rest.substr(dash + 1));
+    } catch (...) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace roundup::dds

@@ -463,7 +463,9 @@ std::vector<Field> make_fields() {
       field(noise, "heading_sigma_deg", &N::heading_sigma_deg, closed(0, 180), "deg",
             "heading perturbation theta_dis of (2), per tick"),
       field(noise, "position_sigma", &N::position_sigma, non_negative(), "m",
-            "noise of sensed positions"),
+            "a UAV's own position error, shared by all detections of its frame"),
+      field(noise, "relative_sigma", &N::relative_sigma, non_negative(), "m",
+            "each detection's error relative to the sensing UAV"),
       field(noise, "velocity_sigma", &N::velocity_sigma, non_negative(), "m/s",
             "noise of sensed velocities"),
 
@@ -495,6 +497,10 @@ std::vector<Field> make_fields() {
             "speed kept while turning so omega is possible"),
       field(control, "smoothing", &C::smoothing, "",
             "online Bezier smoothing of the reference heading"),
+      field(control, "safety_horizon", &C::safety_horizon, non_negative(), "s",
+            "the safety layer checks each command this far ahead (0 = off)"),
+      field(control, "safety_margin", &C::safety_margin, non_negative(), "m",
+            "clearance the safety layer keeps beyond the bodies' radii"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),
       field(allocation, "r_form", &A::r_form, positive(), "m",
@@ -511,6 +517,10 @@ std::vector<Field> make_fields() {
             "slots are kept this far inside the walls"),
       field(allocation, "track_timeout", &A::track_timeout, positive(), "s",
             "an unseen target's fused track is dropped after this"),
+      field(allocation, "search_radius", &A::search_radius, non_negative(), "m",
+            "with no target known, UAVs sweep a ring of this radius around the arena centre"),
+      field(allocation, "search_rate", &A::search_rate, non_negative(), "rad/s",
+            "angular speed of the search ring"),
 
       field(runtime, "tick_deadline", &R::tick_deadline, positive(), "s (wall)",
             "lockstep: a UAV silent this long is declared lost"),

@@ -7,3 +7,14 @@ roundup_warnings(roundup_launch_lib)
 add_executable(roundup-launch launch_main.cpp)
 target_link_libraries(roundup-launch PRIVATE roundup_launch_lib CLI11::CLI11)
 roundup_warnings(roundup-launch)
+
+# roundup-sim: the same cores in one process (in-memory lockstep bus).
+add_library(roundup_sim_lib STATIC sim_runner.cpp)
+target_include_directories(roundup_sim_lib PUBLIC .)
+target_link_libraries(roundup_sim_lib PUBLIC roundup_world_core roundup_agent_core roundup_escape
+  PRIVATE nlohmann_json::nlohmann_json)
+roundup_warnings(roundup_sim_lib)
+
+add_executable(roundup-sim sim_main.cpp)
+target_link_libraries(roundup-sim PRIVATE roundup_sim_lib roundup_common CLI11::CLI11)
+roundup_warnings(roundup-sim)

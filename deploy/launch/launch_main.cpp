@@ -1,1 +1,47 @@
-// placeholder: being written
+// roundup-launch: runs one mission as separate processes. All logic is in
+// launcher.cpp.
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+
+#include "launcher.hpp"
+
+namespace {
+void on_signal(int) { roundup::launch::request_stop(); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  roundup::launch::LaunchOptions opt;
+  unsigned long long seed = 0;
+  std::string method, clock;
+  CLI::App app{"roundup-launch: run one roundup mission, every UAV and the world as its own process over "
+               "Fast DDS.\nExit code: 0 mission succeeded, 1 mission failed, 2 bad usage or scenario, "
+               "3 a process crashed."};
+  app.add_option("scenario", opt.scenario, "scenario YAML file (see deploy/scenarios/)")->required();
+  auto* seed_opt = app.add_option("--seed", seed, "random seed (overrides the scenario's)");
+  auto* method_opt = app.add_option("--method", method, "allocation method")
+                         ->check(CLI::IsMember({"hungarian", "greedy"}));
+  auto* clock_opt = app.add_option("--clock", clock, "clock mode")->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--out", opt.out_dir, "output folder (default runs/<scenario>-seed<N>-<method>)");
+  app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
+  app.add_option("--set", opt.overrides, "override a parameter: KEY=VALUE, KEY a dotted YAML path (repeatable)");
+  app.add_option("--startup-timeout", opt.startup_timeout, "seconds for every process to discover its peers")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--bench", opt.bench, "print ticks/s, discovery time, CPU and peak memory per process");
+  app.add_flag("--quiet", opt.quiet, "no progress line");
+  app.add_option("--bin-dir", opt.bin_dir, "folder of roundup-world/-agent/-target (default: next to this)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : roundup::launch::kLaunchBadInput;
+  }
+  if (*seed_opt) opt.seed = seed;
+  if (*method_opt) opt.method = method;
+  if (*clock_opt) opt.clock = clock;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  return roundup::launch::launch(opt);
+}

@@ -1,1 +1,397 @@
-// placeholder: being written
+#include "launcher.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "roundup.h"
+#include "roundup/common/dds_convert.hpp"
+#include "roundup/common/dds_node.hpp"
+#include "roundup/common/scenario.hpp"
+
+namespace roundup::launch {
+
+namespace fs = std::filesystem;
+using steady = std::chrono::steady_clock;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+struct Child {
+  std::string name;   // "world", "agent 3", "target 101"
+  std::string log;    // its log file
+  pid_t pid = -1;
+  bool running = false;
+  bool stopped_by_us = false;
+  int exit_code = -1; // when it exited normally
+  int signal = 0;     // when it was killed by a signal
+  double cpu_s = 0;
+  long max_rss_kb = 0;
+};
+
+std::string self_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+// fork + exec with stdout/stderr into `log`, in a process group of its own
+// so that Ctrl-C reaches only the launcher, which stops the children itself.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    execv(args[0], args.data());
+    std::fprintf(stderr, "cannot execute %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Reap `c` if it has exited; returns true if it did.
+bool reap(Child& c, bool block) {
+  if (!c.running) return false;
+  int status = 0;
+  struct rusage ru {};
+  const pid_t r = wait4(c.pid, &status, block ? 0 : WNOHANG, &ru);
+  if (r != c.pid) return false;
+  c.running = false;
+  if (WIFEXITED(status)) c.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) c.signal = WTERMSIG(status);
+  c.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+            1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  c.max_rss_kb = ru.ru_maxrss;
+  return true;
+}
+
+std::string describe_exit(const Child& c) {
+  if (c.signal) return std::string("killed by signal ") + strsignal(c.signal);
+  return "exit code " + std::to_string(c.exit_code);
+}
+
+std::string tail(const std::string& path, int lines) {
+  std::ifstream in(path);
+  std::vector<std::string> all;
+  for (std::string l; std::getline(in, l);) all.push_back(l);
+  std::string out;
+  for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - lines : 0; i < all.size(); ++i)
+    out += "    " + all[i] + "\n";
+  return out;
+}
+
+// Stop every running child: SIGTERM, then SIGKILL after `grace_s`.
+void stop_all(std::vector<Child>& children, double grace_s) {
+  for (auto& c : children)
+    if (c.running) {
+      kill(c.pid, SIGTERM);
+      c.stopped_by_us = true;
+    }
+  const auto until = steady::now() + std::chrono::duration<double>(grace_s);
+  while (steady::now() < until) {
+    bool any = false;
+    for (auto& c : children) {
+      reap(c, false);
+      any = any || c.running;
+    }
+    if (!any) return;
+    usleep(20000);
+  }
+  for (auto& c : children)
+    if (c.running) {
+      kill(c.pid, SIGKILL);
+      reap(c, true);
+    }
+}
+
+bool lock_held(const fs::path& lock_file) {
+  const int fd = open(lock_file.c_str(), O_RDWR);
+  if (fd < 0) return false;
+  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0;
+  if (!held) flock(fd, LOCK_UN);
+  close(fd);
+  return held;
+}
+
+}  // namespace
+
+int clean_shm(int domain) {
+  // Fast DDS's shared-memory ports of a domain are named after its RTPS
+  // ports, 7400 + 250 * domain + offset. A port file whose lock file is
+  // missing or unlocked belongs to no live process: a process of this run
+  // was killed before it could remove it. Segments (fastrtps_<hex>) carry
+  // their own lock file; `fastdds shm clean` removes the unlocked ones.
+  const long lo = 7400 + 250L * domain, hi = lo + 250;
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    const std::string prefix = "fastrtps_port";
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long port = std::stol(digits);
+    if (port < lo || port >= hi) continue;
+    const fs::path base = e.path();
+    if (lock_held(base.string() + "_el") || lock_held(base.string() + "_sl")) continue;
+    for (const std::string& f : {base.string(), base.string() + "_el", base.string() + "_sl",
+                                 std::string("/dev/shm/sem.") + name + "_mutex"})
+      if (fs::remove(f, ec)) ++removed;
+  }
+  if (std::system("command -v fastdds >/dev/null 2>&1") == 0 &&
+      std::system("fastdds shm clean >/dev/null 2>&1") != 0) {
+    // a failed clean leaves only unlocked segments behind; the next run retries
+  }
+  return removed;
+}
+
+void request_stop() { g_stop.store(true); }
+
+int launch(const LaunchOptions& opt) {
+  // 1. The scenario, validated before anything is spawned.
+  std::vector<std::string> overrides = opt.overrides;
+  if (opt.seed) overrides.push_back("seed=" + std::to_string(*opt.seed));
+  if (opt.method) overrides.push_back("method=" + *opt.method);
+  if (opt.clock) overrides.push_back("clock=" + *opt.clock);
+  Params p;
+  try {
+    p = load_scenario(opt.scenario, overrides);
+  } catch (const ScenarioError& e) {
+    std::cerr << "roundup-launch: error: " << e.what() << "\n";
+    return kLaunchBadInput;
+  }
+  const std::string out_dir = opt.out_dir.empty()
+                                  ? "runs/" + p.name + "-seed" + std::to_string(p.seed) + "-" + to_string(p.method)
+                                  : opt.out_dir;
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "logs", ec);
+  if (ec) {
+    std::cerr << "roundup-launch: error: cannot create output folder '" << out_dir << "': " << ec.message() << "\n";
+    return kLaunchBadInput;
+  }
+  const std::string resolved = (fs::path(out_dir) / "scenario.yaml").string();
+  {
+    std::ofstream f(resolved);
+    f << "# The scenario of this run with every parameter resolved (roundup-launch).\n" << to_yaml(p);
+  }
+  fs::remove(fs::path(out_dir) / "summary.json", ec);
+
+  const std::string bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
+  for (const char* b : {"roundup-world", "roundup-agent", "roundup-target"})
+    if (access((fs::path(bin) / b).c_str(), X_OK) != 0) {
+      std::cerr << "roundup-launch: error: " << (fs::path(bin) / b).string() << " not found or not executable\n";
+      return kLaunchCrashed;
+    }
+
+  // 2. The launcher's own participant: it reads the status for progress.
+  dds::NodeOptions no;
+  no.domain = opt.domain;
+  no.name = dds::participant_name("launch");
+  std::unique_ptr<dds::Node> node;
+  dds::fdds::DataReader* status_r = nullptr;
+  try {
+    node = std::make_unique<dds::Node>(no);
+    status_r = node->reader(dds::TopicKind::Status);
+  } catch (const std::exception& e) {
+    std::cerr << "roundup-launch: error: " << e.what() << "\n";
+    return kLaunchCrashed;
+  }
+
+  // 3. Spawn: world first, then the mission UAVs, then the targets.
+  std::vector<Child> children;
+  const std::string dom = std::to_string(opt.domain);
+  const std::string timeout = std::to_string(opt.startup_timeout);
+  const auto add = [&](const std::string& name, const std::string& file, std::vector<std::string> argv) {
+    Child c;
+    c.name = name;
+    c.log = (fs::path(out_dir) / "logs" / (file + ".log")).string();
+    c.pid = spawn(argv, c.log);
+    c.running = c.pid > 0;
+    children.push_back(c);
+  };
+  const auto t_launch = steady::now();
+  add("world", "world",
+      {(fs::path(bin) / "roundup-world").string(), resolved, "--domain", dom, "--out", out_dir,
+       "--startup-timeout", timeout});
+  for (int i = 0; i < p.uav.count; ++i)
+    add("agent " + std::to_string(mission_id(i)), "agent-" + std::to_string(mission_id(i)),
+        {(fs::path(bin) / "roundup-agent").string(), "--id", std::to_string(mission_id(i)), "--domain", dom,
+         "--startup-timeout", timeout});
+  for (int j = 0; j < p.target.count; ++j)
+    add("target " + std::to_string(target_id(j)), "target-" + std::to_string(target_id(j)),
+        {(fs::path(bin) / "roundup-target").string(), "--id", std::to_string(target_id(j)), "--domain", dom,
+         "--startup-timeout", timeout});
+
+  std::cerr << "roundup-launch: scenario '" << p.name << "' seed " << p.seed << ", method " << to_string(p.method)
+            << ", " << to_string(p.clock) << " clock, DDS domain " << opt.domain << "\n"
+            << "  processes:";
+  for (const auto& c : children) std::cerr << " " << c.name << "=" << c.pid;
+  std::cerr << "\n  output: " << out_dir << "\n";
+
+  // 4. Supervise until the world exits (or Ctrl-C).
+  const bool tty = isatty(2);
+  double first_status_s = -1;
+  Status last;
+  bool have_status = false;
+  bool crashed = false;
+  auto last_print = steady::now();
+  std::vector<msg::Status> in;
+  Child& world = children.front();
+  while (world.running) {
+    if (g_stop.load()) {
+      std::cerr << "\nroundup-launch: interrupted, stopping every process\n";
+      // The world first, so that it can still write the outputs.
+      kill(world.pid, SIGTERM);
+      world.stopped_by_us = true;
+      const auto until = steady::now() + std::chrono::seconds(5);
+      while (world.running && steady::now() < until) {
+        reap(world, false);
+        usleep(20000);
+      }
+      break;
+    }
+    node->wait(std::chrono::milliseconds(100));
+    in.clear();
+    dds::take_all(status_r, in);
+    if (!in.empty()) {
+      last = dds::from_msg(in.back());
+      have_status = true;
+      if (first_status_s < 0) first_status_s = std::chrono::duration<double>(steady::now() - t_launch).count();
+    }
+    for (auto& c : children) {
+      if (reap(c, false) && &c != &world && !c.stopped_by_us && (c.signal || c.exit_code != 0)) {
+        crashed = true;
+        std::cerr << (tty ? "\n" : "") << "roundup-launch: " << c.name << " (pid " << c.pid << ") "
+                  << describe_exit(c) << " during the run; its log " << c.log << " ends with:\n"
+                  << tail(c.log, 5);
+      }
+    }
+    if (!opt.quiet && have_status &&
+        (tty || std::chrono::duration<double>(steady::now() - last_print).count() >= 2.0)) {
+      int captured = 0;
+      for (const auto& t : last.targets) captured += (t.captured || t.landed) ? 1 : 0;
+      char line[160];
+      std::snprintf(line, sizeof line, "  t = %5.1f s / %.0f s   targets captured %d/%zu", last.tick * p.time.dt,
+                    p.time.t_max, captured, last.targets.size());
+      std::cerr << (tty ? "\r" : "") << line << (tty ? "" : "\n") << std::flush;
+      last_print = steady::now();
+    }
+  }
+  if (tty && !opt.quiet) std::cerr << "\n";
+  if (world.running) stop_all(children, 2.0);  // interrupted and the world did not stop in time
+  // Agents and targets exit by themselves when the world ends the run.
+  const auto until = steady::now() + std::chrono::seconds(3);
+  for (bool any = true; any && steady::now() < until;) {
+    any = false;
+    for (auto& c : children) {
+      reap(c, false);
+      any = any || c.running;
+    }
+    if (any) usleep(20000);
+  }
+  stop_all(children, 2.0);
+  node.reset();
+  if (const int n = clean_shm(opt.domain); n > 0)
+    std::cerr << "roundup-launch: removed " << n << " shared-memory files left by killed processes\n";
+
+  // 5. Outcome.
+  for (auto& c : children)
+    if (&c != &world && !c.stopped_by_us && (c.signal || c.exit_code != 0) && !crashed) {
+      crashed = true;
+      std::cerr << "roundup-launch: " << c.name << " " << describe_exit(c) << "; see " << c.log << "\n"
+                << tail(c.log, 5);
+    }
+  int code = kLaunchFailed;
+  if (world.signal || (world.exit_code != 0 && world.exit_code != 1)) {
+    std::cerr << "roundup-launch: the world " << describe_exit(world) << "; its log " << world.log
+              << " ends with:\n"
+              << tail(world.log, 8);
+    code = world.exit_code == 2 ? kLaunchBadInput : kLaunchCrashed;
+  } else {
+    code = world.exit_code == 0 ? kLaunchSuccess : kLaunchFailed;
+  }
+  if (g_stop.load() && code == kLaunchSuccess) code = kLaunchFailed;
+  if (crashed && code != kLaunchBadInput) code = kLaunchCrashed;
+
+  const fs::path summary_path = fs::path(out_dir) / "summary.json";
+  nlohmann::json summary;
+  if (std::ifstream f(summary_path); f) {
+    try {
+      f >> summary;
+    } catch (const std::exception& e) {
+      std::cerr << "roundup-launch: cannot read " << summary_path.string() << ": " << e.what() << "\n";
+    }
+  }
+  if (!summary.is_null()) {
+    const auto num = [&](const char* k) -> std::string {
+      if (!summary.contains(k) || summary[k].is_null()) return "-";
+      std::ostringstream s;
+      s.precision(3);
+      s << std::fixed << summary[k].get<double>();
+      return s.str();
+    };
+    std::cout << "mission " << (summary.value("success", false) ? "SUCCEEDED" : "FAILED");
+    if (summary.contains("outcome")) std::cout << " (" << summary["outcome"].get<std::string>() << ")";
+    std::cout << "\n  time to roundup: " << num("time_to_roundup") << " s"
+              << "   simulated: " << num("sim_time") << " s in " << num("wall_time_s") << " s wall ("
+              << num("ticks_per_second") << " ticks/s)\n";
+    if (summary.contains("collisions")) std::cout << "  collisions: " << summary["collisions"].dump() << "\n";
+    if (summary.contains("min_clearance")) std::cout << "  min clearance (m): " << summary["min_clearance"].dump() << "\n";
+    if (summary.contains("capture_time")) std::cout << "  capture time per target (s): " << summary["capture_time"].dump() << "\n";
+    std::cout << "  outputs: " << out_dir << "/{summary.json,trajectories.csv,events.ndjson,trajectories.svg}\n";
+  } else {
+    std::cout << "mission FAILED: no summary was written (see " << world.log << ")\n";
+  }
+
+  if (opt.bench) {
+    nlohmann::json bench;
+    bench["scenario"] = p.name;
+    bench["ticks_per_second"] = summary.value("ticks_per_second", 0.0);
+    bench["discovery_s"] = summary.value("discovery_s", -1.0);
+    bench["launch_to_first_status_s"] = first_status_s;
+    std::cout << "\nbenchmark (" << p.uav.count << " mission UAVs vs " << p.target.count << " targets, "
+              << to_string(p.clock) << ")\n";
+    std::printf("  lockstep ticks per second: %.0f\n", bench["ticks_per_second"].get<double>());
+    std::printf("  discovery (world start -> every process ready): %.3f s\n", bench["discovery_s"].get<double>());
+    std::printf("  launch -> first status: %.3f s\n", first_status_s);
+    std::printf("  %-12s %10s %14s\n", "process", "CPU (s)", "peak RSS (MB)");
+    double max_rss = 0;
+    for (const auto& c : children) {
+      std::printf("  %-12s %10.3f %14.1f\n", c.name.c_str(), c.cpu_s, c.max_rss_kb / 1024.0);
+      bench["processes"].push_back({{"name", c.name}, {"cpu_s", c.cpu_s}, {"max_rss_mb", c.max_rss_kb / 1024.0}});
+      max_rss = std::max(max_rss, c.max_rss_kb / 1024.0);
+    }
+    bench["max_rss_mb"] = max_rss;
+    std::ofstream(fs::path(out_dir) / "bench.json") << bench.dump(2) << "\n";
+  }
+  return code;
+}
+
+}  // namespace roundup::launch

@@ -1,1 +1,104 @@
-// placeholder: being written
+#include "roundup/target/target_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include <spdlog/spdlog.h>
+
+#include "roundup.h"
+#include "roundup/common/dds_convert.hpp"
+#include "roundup/common/process.hpp"
+#include "roundup/common/session.hpp"
+#include "roundup/target/escape.hpp"
+
+namespace roundup::target {
+
+using dds::TopicKind;
+using steady = std::chrono::steady_clock;
+
+TargetApp::TargetApp(const TargetOptions& opt) : opt_(opt) {
+  dds::NodeOptions no;
+  no.domain = opt.domain;
+  no.name = dds::participant_name("target", opt.id);
+  node_ = std::make_unique<dds::Node>(no);
+}
+
+void TargetApp::stop() {
+  stop_.store(true);
+  node_->wake();
+}
+
+int TargetApp::run() {
+  dds::Node& node = *node_;
+  auto* scenario_r = node.reader(TopicKind::Scenario);
+  auto* clock_r = node.reader(TopicKind::Clock);
+  auto* sensor_r = node.reader(TopicKind::Sensor, opt_.id);
+  auto* command_w = node.writer(TopicKind::Command);
+
+  const auto t_start = steady::now();
+  auto info = dds::wait_for_scenario(node, scenario_r, opt_.startup_timeout, stop_);
+  if (!info) {
+    if (stop_) return kExitSuccess;
+    spdlog::error("no scenario on domain {} within {:.0f} s: is roundup-world running on this domain?",
+                  opt_.domain, opt_.startup_timeout);
+    return kExitPeerLost;
+  }
+  const Params& p = info->params;
+  const int index = opt_.id - kTargetIdBase - 1;
+  if (!is_target_id(opt_.id) || index >= p.target.count) {
+    spdlog::error("uav {} is not a target of scenario '{}' (it has targets {}..{})", opt_.id, p.name,
+                  target_id(0), target_id(p.target.count - 1));
+    return kExitBadInput;
+  }
+  spdlog::info("scenario '{}': target {} ({} escape)", p.name, opt_.id, to_string(p.target.escape));
+  const auto discovered = [&] {
+    return dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 && dds::matched(command_w) >= 1;
+  };
+  const double left = opt_.startup_timeout - std::chrono::duration<double>(steady::now() - t_start).count();
+  if (!dds::wait_until(node, discovered, left, stop_)) {
+    if (stop_) return kExitSuccess;
+    spdlog::error("discovery incomplete after {:.0f} s: world sensor writer {}, clock {}, command reader {}",
+                  opt_.startup_timeout, dds::matched(sensor_r), dds::matched(clock_r),
+                  dds::matched(command_w));
+    return kExitPeerLost;
+  }
+  {
+    msg::Command hello = dds::to_msg(Command{opt_.id, -1, 0.0, 0.0});
+    command_w->write(&hello);
+  }
+
+  std::vector<msg::Clock> clock_in;
+  std::vector<msg::SensorFrame> sensor_in;
+  std::optional<steady::time_point> world_lost_at;
+  while (!stop_.load()) {
+    clock_in.clear();
+    sensor_in.clear();
+    dds::take_all(clock_r, clock_in);
+    dds::take_all(sensor_r, sensor_in);
+    if (std::any_of(clock_in.begin(), clock_in.end(), [](const msg::Clock& c) { return c.finished(); })) {
+      spdlog::info("the world ended the run");
+      break;
+    }
+    // Targets have no peers to wait for: act on the newest frame.
+    if (!sensor_in.empty()) {
+      const SensorFrame frame = dds::from_msg(sensor_in.back());
+      msg::Command cmd = dds::to_msg(escape_command(frame, index, p));
+      command_w->write(&cmd);
+    }
+    for (const auto& ev : node.take_peer_events())
+      if (ev.name == dds::participant_name("world") && ev.kind != dds::PeerEvent::Discovered) {
+        spdlog::warn("the world process left the domain; stopping commands");
+        world_lost_at = steady::now();
+      }
+    if (world_lost_at &&
+        std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
+      spdlog::error("no world for {:.1f} s: exiting", opt_.world_lost_exit);
+      return kExitPeerLost;
+    }
+    if (sensor_in.empty()) node.wait(std::chrono::milliseconds(100));
+  }
+  return kExitSuccess;
+}
+
+}  // namespace roundup::target

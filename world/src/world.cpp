@@ -508,7 +508,14 @@ std::vector<SensorFrame> World::sense() {
     f.uav_id = b.id;
     f.tick = tick_;
     f.sim_time_ns = sim_time_ns();
-    f.position = noisy(b.position, ps);
+    // Sensor model (ours, documented in docs/design-notes.md): the UAV's own
+    // position error e ~ N(0, position_sigma) (GPS) is shared by every
+    // detection of the frame, which adds only relative_sigma of its own
+    // (onboard relative sensing), so each sensed position is off by about
+    // position_sigma in the arena frame as DESIGN.md says, while distances
+    // to nearby obstacles and UAVs are accurate to relative_sigma.
+    const Vec2 own_error = noisy(Vec2(0, 0), ps);
+    f.position = b.position + own_error;
     f.heading = wrap_angle(b.heading + rng.normal(0.0, deg2rad(kSenseHeadingSigmaDeg)));
     f.speed = b.speed;
     const double range = b.role == Role::Mission ? p_.uav.sensing_range : p_.target.sensing_range;
@@ -517,7 +524,7 @@ std::vector<SensorFrame> World::sense() {
       if ((o.position - b.position).norm() > range) continue;
       Detection d;
       d.uav_id = o.id;
-      d.position = noisy(o.position, ps);
+      d.position = noisy(o.position + own_error, p_.noise.relative_sigma);
       d.velocity = noisy(o.speed * Vec2(std::cos(o.heading), std::sin(o.heading)), vs);
       (o.role == Role::Target ? f.targets : f.uavs).push_back(d);
     }
@@ -525,7 +532,7 @@ std::vector<SensorFrame> World::sense() {
       if ((o.position - b.position).norm() - o.radius > range) continue;
       ObstacleDetection d;
       d.obstacle_id = o.id;
-      d.position = noisy(o.position, ps);
+      d.position = noisy(o.position + own_error, p_.noise.relative_sigma);
       d.velocity = o.dynamic ? noisy(o.velocity, vs) : o.velocity;
       d.radius = o.radius;
       d.dynamic = o.dynamic;

@@ -1,1 +1,262 @@
-// placeholder: being written
+#include "roundup/world/world_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "roundup.h"
+#include "roundup/common/dds_convert.hpp"
+#include "roundup/common/process.hpp"
+#include "roundup/common/scenario.hpp"
+#include "roundup/common/session.hpp"
+#include "roundup/world/world.hpp"
+
+namespace roundup::world {
+
+using dds::TopicKind;
+using steady = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(steady::time_point t) {
+  return std::chrono::duration<double>(steady::now() - t).count();
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+}  // namespace
+
+WorldApp::WorldApp(const WorldOptions& opt) : opt_(opt) {
+  dds::NodeOptions no;
+  no.domain = opt.domain;
+  no.name = dds::participant_name("world");
+  node_ = std::make_unique<dds::Node>(no);
+}
+
+void WorldApp::stop() {
+  stop_.store(true);
+  node_->wake();
+}
+
+int WorldApp::run() {
+  const auto t_start = steady::now();
+  dds::ScenarioInfo info;
+  info.params = load_scenario(opt_.scenario_path, opt_.overrides);
+  info.roster = dds::make_roster(info.params);
+  info.yaml = to_yaml(info.params);
+  const Params& p = info.params;
+  World world(p);  // throws with a clear message if the starts do not fit
+
+  dds::Node& node = *node_;
+  auto* scenario_w = node.writer(TopicKind::Scenario);
+  auto* clock_w = node.writer(TopicKind::Clock);
+  auto* sensor_w = node.writer(TopicKind::Sensor);
+  auto* state_w = node.writer(TopicKind::State);
+  auto* event_w = node.writer(TopicKind::Event);
+  auto* status_w = node.writer(TopicKind::Status);
+  auto* command_r = node.reader(TopicKind::Command);
+  auto* claim_r = node.reader(TopicKind::Claim);
+  {
+    msg::Scenario sm = dds::to_msg(info);
+    scenario_w->write(&sm);
+  }
+  const int n_uavs = static_cast<int>(info.roster.size());
+  spdlog::info("scenario '{}': {} mission UAVs, {} targets, {} static + {} dynamic obstacles, seed {}, "
+               "{} clock, method {}; waiting for {} processes on domain {}",
+               p.name, p.uav.count, p.target.count, p.obstacles.static_count, p.obstacles.dynamic_count,
+               p.seed, to_string(p.clock), to_string(p.method), n_uavs, opt_.domain);
+
+  // Start-up: every UAV process says hello (a command with tick -1) once it
+  // has discovered what it needs; the world's writers must match them all.
+  std::set<int> hello;
+  std::vector<msg::Command> cmd_in;
+  std::vector<msg::Claim> claim_in;
+  std::set<int> roster_ids;
+  for (const auto& e : info.roster) roster_ids.insert(e.uav_id);
+  const auto all_ready = [&] {
+    cmd_in.clear();
+    dds::take_all(command_r, cmd_in);
+    for (const auto& c : cmd_in)
+      if (c.tick() == -1 && roster_ids.count(c.uav_id())) hello.insert(c.uav_id());
+    return static_cast<int>(hello.size()) == n_uavs && dds::matched(sensor_w) >= n_uavs &&
+           dds::matched(clock_w) >= n_uavs;
+  };
+  if (!dds::wait_until(node, all_ready, opt_.startup_timeout, stop_)) {
+    if (stop_) return kExitMissionFailed;
+    std::string missing;
+    for (int id : roster_ids)
+      if (!hello.count(id)) missing += (missing.empty() ? "" : ", ") + std::to_string(id);
+    spdlog::error("start-up incomplete after {:.0f} s: no ready message from UAV(s) {}; "
+                  "are their processes running on domain {}?",
+                  opt_.startup_timeout, missing, opt_.domain);
+    return kExitPeerLost;
+  }
+  const double discovery_s = seconds_since(t_start);
+  spdlog::info("all {} processes ready after {:.3f} s; starting", n_uavs, discovery_s);
+
+  const bool lockstep = p.clock == ClockMode::Lockstep;
+  // Claims are drained whenever commands arrive; they need not wake the loop.
+  node.set_wakeup(claim_r, false);
+  const auto period = std::chrono::duration<double>(p.time.dt);
+  std::vector<double> tick_ms;       // world compute per tick
+  std::vector<double> wait_ms;       // lockstep: wait for commands per tick
+  uint64_t samples_in = 0, samples_out = 1;
+  const auto publish_events = [&] {
+    for (const auto& e : world.take_new_events()) {
+      msg::Event em = dds::to_msg(e);
+      event_w->write(&em);
+      ++samples_out;
+      if (e.kind == "capture" || e.kind == "collision" || e.kind == "uav_lost" || e.kind == "mission_end" ||
+          e.kind == "target_landed" || e.kind == "capture_lost")
+        spdlog::info("t={:.1f} s {}{}: {}", static_cast<double>(e.sim_time_ns) * 1e-9, e.kind,
+                     e.uav_id >= 0 ? " uav " + std::to_string(e.uav_id) : std::string(), e.detail);
+    }
+  };
+  const auto publish_status = [&] {
+    msg::Status sm = dds::to_msg(world.status());
+    status_w->write(&sm);
+    ++samples_out;
+  };
+  const auto handle_peers = [&] {
+    for (const auto& ev : node.take_peer_events()) {
+      std::string role;
+      int id = -1;
+      if (ev.kind == dds::PeerEvent::Discovered || !dds::parse_participant_name(ev.name, role, id)) continue;
+      if ((role == "agent" || role == "target") && roster_ids.count(id)) {
+        const auto live = world.live_ids();
+        if (std::binary_search(live.begin(), live.end(), id))
+          world.mark_lost(id, ev.kind == dds::PeerEvent::Dropped ? "participant lease expired"
+                                                                 : "process left the domain");
+      }
+    }
+  };
+
+  const auto t_run = steady::now();
+  auto next_tick = steady::now();
+  std::map<int, Command> latest;  // realtime: newest command per UAV
+  while (!world.finished() && !stop_.load()) {
+    const auto t0 = steady::now();
+    const std::vector<SensorFrame> frames = world.sense();
+    const std::vector<int> live = world.live_ids();
+    for (const auto& f : frames) {
+      msg::SensorFrame m = dds::to_msg(f);
+      sensor_w->write(&m);
+    }
+    msg::Clock cm;
+    cm.tick(world.tick());
+    cm.sim_time_ns(world.sim_time_ns());
+    cm.roster_version(static_cast<uint32_t>(live.size()));
+    for (int id : live) cm.live_ids().push_back(static_cast<uint16_t>(id));
+    clock_w->write(&cm);
+    for (const auto& b : world.bodies()) {
+      msg::State s;
+      s.uav_id(static_cast<uint16_t>(b.id));
+      s.tick(world.tick());
+      s.role(static_cast<uint8_t>(b.role));
+      s.position().x(b.position.x());
+      s.position().y(b.position.y());
+      s.heading(b.heading);
+      s.speed(b.speed);
+      s.alive(b.alive);
+      s.assigned_target(b.assigned_target);
+      state_w->write(&s);
+    }
+    samples_out += frames.size() + 1 + world.bodies().size();
+    const double sense_ms = std::chrono::duration<double, std::milli>(steady::now() - t0).count();
+
+    // Collect this tick's commands: lockstep waits for every live UAV (at
+    // most tick_deadline), realtime until the next wall-clock tick.
+    std::map<int, Command> cmds;
+    const auto t_wait = steady::now();
+    const auto deadline = lockstep ? t_wait + std::chrono::duration<double>(p.runtime.tick_deadline)
+                                   : next_tick + period;
+    const std::set<int> expected(live.begin(), live.end());
+    while (!stop_.load()) {
+      cmd_in.clear();
+      claim_in.clear();
+      samples_in += dds::take_all(command_r, cmd_in) + dds::take_all(claim_r, claim_in);
+      for (const auto& c : claim_in) world.record_claim(dds::from_msg(c));
+      for (const auto& c : cmd_in) {
+        const Command cmd = dds::from_msg(c);
+        if (lockstep && cmd.tick == world.tick()) cmds[cmd.uav_id] = cmd;
+        if (!lockstep && cmd.tick >= 0) latest[cmd.uav_id] = cmd;
+      }
+      handle_peers();
+      if (lockstep) {
+        bool all = true;
+        for (int id : world.live_ids())
+          if (!cmds.count(id)) all = false;
+        if (all) break;
+      }
+      const auto now = steady::now();
+      if (now >= deadline) break;
+      node.wait(deadline - now);
+    }
+    if (stop_.load()) break;
+    if (lockstep) {
+      for (int id : world.live_ids())
+        if (!cmds.count(id))
+          world.mark_lost(id, "no command for tick " + std::to_string(world.tick()) + " within " +
+                                  fmt::format("{:.1f}", p.runtime.tick_deadline) + " s");
+      wait_ms.push_back(std::chrono::duration<double, std::milli>(steady::now() - t_wait).count());
+    } else {
+      // Zero-order hold: a UAV without a new command keeps its last one.
+      for (const auto& [id, c] : latest) cmds[id] = c;
+      latest.clear();
+      next_tick += std::chrono::duration_cast<steady::duration>(period);
+    }
+    const auto t1 = steady::now();
+    const int64_t before = world.tick();
+    world.step(cmds);
+    tick_ms.push_back(sense_ms + std::chrono::duration<double, std::milli>(steady::now() - t1).count());
+    publish_events();
+    if (before % 10 == 0 || world.finished()) publish_status();
+  }
+  const double run_s = seconds_since(t_run);
+  // Drain late claims of the last tick, then tell everyone the run is over.
+  claim_in.clear();
+  dds::take_all(claim_r, claim_in);
+  for (const auto& c : claim_in) world.record_claim(dds::from_msg(c));
+  publish_events();
+  publish_status();
+  msg::Clock fin;
+  fin.tick(world.tick());
+  fin.sim_time_ns(world.sim_time_ns());
+  fin.finished(true);
+  clock_w->write(&fin);
+
+  const double ticks = static_cast<double>(world.tick());
+  world.set_extra("wall_time_s", nlohmann::json(run_s).dump());
+  world.set_extra("discovery_s", nlohmann::json(discovery_s).dump());
+  world.set_extra("ticks_per_second", nlohmann::json(run_s > 0 ? ticks / run_s : 0.0).dump());
+  world.set_extra("world_compute_ms_per_tick",
+                  nlohmann::json({{"p50", percentile(tick_ms, 0.5)}, {"p99", percentile(tick_ms, 0.99)}}).dump());
+  if (lockstep)
+    world.set_extra("lockstep_wait_ms_per_tick",
+                    nlohmann::json({{"p50", percentile(wait_ms, 0.5)}, {"p99", percentile(wait_ms, 0.99)}}).dump());
+  world.set_extra("dds_samples",
+                  nlohmann::json({{"world_written", samples_out}, {"world_received", samples_in}}).dump());
+  world.set_extra("interrupted", stop_.load() ? "true" : "false");
+  if (!opt_.out_dir.empty()) {
+    world.write_outputs(opt_.out_dir);
+    spdlog::info("outputs written to {}", opt_.out_dir);
+  }
+  const bool ok = world.state() == MissionState::Succeeded;
+  spdlog::info("mission {} after {:.1f} s simulated ({} ticks in {:.2f} s wall, {:.0f} ticks/s)",
+               ok ? "succeeded" : "failed", world.time(), world.tick(), run_s, run_s > 0 ? ticks / run_s : 0.0);
+  // Let the readers acknowledge the final clock, status and events.
+  clock_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  event_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  status_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  return ok ? kExitSuccess : kExitMissionFailed;
+}
+
+}  // namespace roundup::world

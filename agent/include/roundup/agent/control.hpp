@@ -41,6 +41,7 @@ struct ControlInput {
   double speed = 0;        ///< m/s
   bool has_goal = false;
   Vec2 goal{0, 0};         ///< slot position, m
+  Vec2 goal_velocity{0, 0};///< m/s, how the slot moves (its cluster's velocity), fed forward
   SwarmView swarm;
   std::vector<NeighbourView> uavs;     ///< sensed mission UAVs (not itself)
   std::vector<NeighbourView> targets;  ///< sensed target UAVs (kept clear of)
@@ -97,6 +98,18 @@ double safe_braking_speed(double r, double a, double p);
 /// Desired velocity -> (v, omega) with v <= v_cap and |omega| <= v / r_min.
 UnicycleCommand to_unicycle(const Vec2& desired, double heading, double v_cap,
                             const UavParams& up, const ControlParams& cp);
+
+/// Safety layer (ours; DESIGN.md "Control" asks for zero collisions, and a
+/// unicycle with |omega| <= v / R_min cannot always turn away in time on
+/// potential fields alone). Rolls `cmd` out over cp.safety_horizon with the
+/// sensed obstacles, UAVs and targets moving at their sensed velocities; if
+/// it keeps cp.safety_margin of clearance it is returned unchanged,
+/// otherwise the safe command of a dynamic window (5 speeds x 9 turn rates)
+/// closest to the desired velocity, or, if none is safe, the one with the
+/// largest clearance. `changed` tells whether it overrode.
+UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd, const Vec2& desired,
+                              const ControlParams& cp, const UavParams& up, const ArenaParams& arena,
+                              bool* changed = nullptr);
 
 /// The whole control law of one tick.
 ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, const UavParams& up,

@@ -79,7 +79,7 @@ struct Claim {
   uint64_t input_digest = 0;
   uint64_t allocation_digest = 0;
   int target_id = -1;
-  int cluster = -1;
+  int cluster = -1;  ///< key of its cluster: its smallest target id (-1 = none)
   int slot = -1;
   Vec2 slot_position{0, 0};
   double cost = 0;

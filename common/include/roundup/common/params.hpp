@@ -86,7 +86,8 @@ struct ObstacleParams {
 
 struct NoiseParams {
   double heading_sigma_deg = 3.0;  ///< deg, perturbation theta_dis of (2), per tick
-  double position_sigma = 1.0;     ///< m, sensed positions
+  double position_sigma = 1.0;     ///< m, a UAV's own position error, shared by its detections
+  double relative_sigma = 0.2;     ///< m, each detection's error relative to the sensing UAV
   double velocity_sigma = 0.5;     ///< m/s, sensed velocities
 };
 
@@ -112,6 +113,12 @@ struct ControlParams {
   double k_heading = 3.0;    ///< 1/s, heading-error gain for omega
   double v_turn_min = 2.0;   ///< m/s, speed kept while turning so omega is possible
   bool smoothing = false;    ///< Bezier smoothing of the reference heading (online)
+  /// Safety layer (ours, after the paper's law): the command is rolled out
+  /// this far ahead against the sensed obstacles, walls and UAVs (constant
+  /// velocities); if it would come closer than safety_margin, the closest
+  /// safe command of a small dynamic window is used instead. 0 = off.
+  double safety_horizon = 1.5;  ///< s
+  double safety_margin = 2.0;   ///< m beyond the bodies' radii (sensed positions are noisy)
 };
 
 /// Allocation (section 3.2-3.3 of the main paper).
@@ -124,6 +131,11 @@ struct AllocationParams {
   double lookahead = 1.0;    ///< s, targets are predicted this far ahead
   double slot_margin = 3.0;  ///< m, slots are kept this far inside the walls
   double track_timeout = 5.0;///< s, an unseen target's fused track is dropped after this
+  /// With no target known, UAV i of n heads for the point at angle
+  /// 2 pi i / n + search_rate * t on a ring of this radius around the arena
+  /// centre (a sweep, so that somebody senses the targets).
+  double search_radius = 50.0;  ///< m
+  double search_rate = 0.15;    ///< rad/s
 };
 
 /// Process and transport settings (wall-clock, not simulation time).

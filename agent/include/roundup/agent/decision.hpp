@@ -1,0 +1,75 @@
+// The mission UAV's decision step: a pure function of its inputs (own sensor
+// frame, peers' messages, parameters, its previous decision) ->
+// (command, perception, claim). The DDS node (agent_node.hpp) and the tests
+// drive it; it never sees ground truth.
+//
+// Timing (DESIGN.md "Clocks", lockstep): at tick k a UAV fuses the
+// perceptions of tick k-1 of every live mission UAV, its own included, so
+// that UAVs with the same messages build the same picture and therefore the
+// same allocation; it controls with its own frame of tick k.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "roundup/agent/control.hpp"
+#include "roundup/allocator/allocation.hpp"
+#include "roundup/allocator/fusion.hpp"
+#include "roundup/common/messages.hpp"
+#include "roundup/common/params.hpp"
+
+namespace roundup::agent {
+
+struct DecisionInput {
+  SensorFrame frame;                     ///< own frame of tick k
+  std::vector<int> live_ids;             ///< UAVs the world integrates at tick k
+  std::vector<Perception> peer_perceptions;  ///< peers' latest (tick k-1 in lockstep)
+  std::vector<Claim> peer_claims;            ///< peers' latest (tick k-1 in lockstep)
+};
+
+struct DecisionOutput {
+  Command command;
+  Perception perception;
+  Claim claim;
+  bool allocated = false;              ///< an allocation was computed this tick
+  allocator::Allocation allocation;    ///< the one in force
+  ControlTerms terms;
+  bool safety_override = false;        ///< the safety layer replaced the law's command
+  uint64_t input_digest = 0;
+};
+
+class AgentCore {
+ public:
+  AgentCore(int uav_id, const Params& params);
+
+  DecisionOutput step(const DecisionInput& in);
+
+  int id() const { return id_; }
+  const allocator::Allocation& allocation() const { return allocation_; }
+  const allocator::FusedPicture& picture() const { return picture_; }
+
+ private:
+  allocator::Allocation allocate(const std::vector<allocator::PursuerState>& pursuers,
+                                 const std::vector<allocator::TargetTrack>& tracks, int64_t tick) const;
+  ControlInput control_input(const SensorFrame& frame,
+                             const std::vector<allocator::PursuerState>& pursuers) const;
+
+  int id_;
+  Params p_;
+  allocator::FusedPicture picture_;
+  allocator::Allocation allocation_;
+  bool has_allocation_ = false;
+  uint32_t version_ = 0;
+  std::optional<Perception> own_previous_;
+  std::optional<Claim> own_previous_claim_;
+  std::deque<Vec2> desired_history_;  // for the optional Bezier smoothing
+};
+
+/// Input digest: FNV-1a of the fused picture and of the pursuers' states.
+uint64_t input_digest(const allocator::FusedPicture& picture,
+                      const std::vector<allocator::PursuerState>& pursuers);
+
+}  // namespace roundup::agent

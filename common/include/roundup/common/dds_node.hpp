@@ -1,0 +1,140 @@
+// The Fast DDS layer every roundup process shares: one participant with a
+// short lease (loss of a peer is seen in about 1-2 s, see DESIGN.md "Fast
+// DDS 2.9.1 facts"), the nine topics of DESIGN.md with their QoS, typed
+// writers and readers, a WaitSet with a shutdown guard condition, and
+// peer-discovery callbacks. Each process core stays free of DDS; its node
+// converts with dds_convert.hpp.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+namespace roundup::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// The topics of DESIGN.md ("Topics").
+enum class TopicKind { Scenario, Clock, Sensor, Command, State, Perception, Claim, Event, Status };
+
+/// "roundup/scenario", ...
+const char* topic_name(TopicKind k);
+/// Every topic, in DESIGN.md's order.
+const std::vector<TopicKind>& all_topics();
+
+/// One discovered or lost peer process, from its participant name
+/// ("roundup-agent-3", "roundup-world", ...).
+struct PeerEvent {
+  enum Kind { Discovered, Removed, Dropped } kind;
+  std::string name;
+};
+
+struct NodeOptions {
+  int domain = 0;
+  std::string name;            ///< participant name, e.g. "roundup-agent-3"
+  double lease_s = 1.5;        ///< participant lease duration
+  int max_uavs = 256;          ///< sizes keyed readers' resource limits
+};
+
+/// Owns a DomainParticipant and everything in it.
+class Node : public fdds::DomainParticipantListener {
+ public:
+  explicit Node(const NodeOptions& opt);
+  ~Node() override;
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  /// A writer for topic k with DESIGN.md's QoS (created once; cached).
+  fdds::DataWriter* writer(TopicKind k);
+  /// A reader for topic k; `filter_id >= 0` makes it a content-filtered
+  /// reader of that uav_id only ("uav_id = %0"). Its status condition is
+  /// attached to the node's WaitSet (data available).
+  fdds::DataReader* reader(TopicKind k, int filter_id = -1);
+
+  /// Whether new data on `r` wakes wait() (default: yes). Readers whose
+  /// samples are only needed together with another reader's can stay quiet,
+  /// which saves a context switch per sample on the tick path.
+  void set_wakeup(fdds::DataReader* r, bool wake);
+
+  /// Block until a reader has data, wake() is called, or `timeout` passes.
+  void wait(std::chrono::duration<double> timeout);
+  /// Wake wait() from any thread or a signal-safe context.
+  void wake();
+
+  /// Peer events collected by the discovery callback since the last call.
+  std::vector<PeerEvent> take_peer_events();
+  /// Participant names currently known (alive), for diagnostics.
+  std::vector<std::string> peers() const;
+
+  fdds::DomainParticipant* participant() { return participant_; }
+  const NodeOptions& options() const { return opt_; }
+
+  /// Samples written and received through this node (for summary.json).
+  uint64_t samples_written() const { return written_; }
+  void count_written(uint64_t n = 1) { written_ += n; }
+
+  void on_participant_discovery(fdds::DomainParticipant* p,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+ private:
+  fdds::Topic* topic(TopicKind k);
+
+  NodeOptions opt_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<TopicKind, fdds::Topic*> topics_;
+  std::map<TopicKind, fdds::DataWriter*> writers_;
+  std::vector<fdds::DataReader*> readers_;
+  fdds::WaitSet waitset_;
+  fdds::GuardCondition guard_;
+  mutable std::mutex peers_mu_;
+  std::vector<PeerEvent> peer_events_;
+  std::map<std::string, int> peers_;  // name -> count of live participants with it
+  std::atomic<uint64_t> written_{0};
+};
+
+/// Take every available sample of type T from `r` into `out`; returns the
+/// number taken. Samples without valid data (disposals) are skipped.
+template <class T>
+std::size_t take_all(fdds::DataReader* r, std::vector<T>& out) {
+  std::size_t n = 0;
+  T sample;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) {
+      out.push_back(sample);
+      ++n;
+    }
+  }
+  return n;
+}
+
+/// Number of remote + local endpoints matched with a writer / reader.
+int matched(fdds::DataWriter* w);
+int matched(fdds::DataReader* r);
+
+/// The participant name of a process: "roundup-world", "roundup-agent-3",
+/// "roundup-target-101", "roundup-launch".
+std::string participant_name(const std::string& role, int id = -1);
+/// Parse "roundup-agent-3" -> (agent, 3); false if it is not one of ours.
+bool parse_participant_name(const std::string& name, std::string& role, int& id);
+
+}  // namespace roundup::dds

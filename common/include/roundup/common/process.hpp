@@ -1,0 +1,25 @@
+// What every roundup process main shares: SIGINT/SIGTERM handled on a
+// thread of their own (sigwait), which calls the application's stop(); the
+// one try/catch that turns an exception into a clear message and an exit
+// code (STYLE.md "Shape of a process").
+#pragma once
+
+#include <functional>
+
+namespace roundup {
+
+/// Exit codes of the world, agent and target processes.
+enum ExitCode : int {
+  kExitSuccess = 0,       ///< world: mission succeeded; agent/target: run ended normally
+  kExitMissionFailed = 1, ///< world: mission failed
+  kExitBadInput = 2,      ///< bad usage, bad scenario, id not in the roster
+  kExitPeerLost = 4,      ///< the world (or a needed peer) disappeared or never came
+  kExitInternal = 5,      ///< an unexpected error (message on stderr)
+};
+
+/// Block SIGINT/SIGTERM, run `run` on this thread while a signal thread
+/// waits for them and calls `stop`. Exceptions from `run` are logged and
+/// give kExitInternal (std::invalid_argument: kExitBadInput).
+int run_process(const std::function<int()>& run, const std::function<void()>& stop);
+
+}  // namespace roundup

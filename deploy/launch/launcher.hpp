@@ -1,0 +1,44 @@
+// roundup-launch: spawns the world, every mission UAV and every target of
+// one run as separate processes on this host, shows progress, stops them all
+// cleanly at the end or on Ctrl-C, and reports the outcome.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace roundup::launch {
+
+/// Exit codes of roundup-launch (README "Exit codes").
+enum LaunchExit : int {
+  kLaunchSuccess = 0,     ///< mission succeeded
+  kLaunchFailed = 1,      ///< mission failed (or interrupted with Ctrl-C)
+  kLaunchBadInput = 2,    ///< bad usage or bad scenario; nothing was spawned
+  kLaunchCrashed = 3,     ///< a process crashed or could not start
+};
+
+struct LaunchOptions {
+  std::string scenario;                 ///< scenario YAML path
+  std::optional<unsigned long long> seed;
+  std::optional<std::string> method;    ///< hungarian | greedy
+  std::optional<std::string> clock;     ///< lockstep | realtime
+  std::string out_dir;                  ///< default runs/<name>-seed<seed>-<method>
+  int domain = 0;
+  std::vector<std::string> overrides;   ///< --set KEY=VALUE
+  bool bench = false;                   ///< print the benchmark table
+  bool quiet = false;                   ///< no progress line
+  double startup_timeout = 30.0;
+  std::string bin_dir;                  ///< where the roundup-* binaries are ("" = next to this one)
+};
+
+/// Runs one mission; returns a LaunchExit code.
+int launch(const LaunchOptions& opt);
+
+/// Remove the Fast DDS shared-memory files of `domain` that no live
+/// process holds (left by killed processes); returns how many were removed.
+int clean_shm(int domain);
+
+/// Ask a running launch() to stop its children (signal-safe: sets a flag).
+void request_stop();
+
+}  // namespace roundup::launch

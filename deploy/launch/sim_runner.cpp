@@ -1,0 +1,61 @@
+#include "sim_runner.hpp"
+
+#include <chrono>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "roundup/agent/decision.hpp"
+#include "roundup/target/escape.hpp"
+#include "roundup/world/world.hpp"
+
+namespace roundup::launch {
+
+SimResult run_in_process(const Params& p, const std::string& out_dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  world::World w(p);
+  std::map<int, agent::AgentCore> agents;
+  for (int i = 0; i < p.uav.count; ++i) agents.emplace(mission_id(i), agent::AgentCore(mission_id(i), p));
+  std::map<int, Perception> perceptions;  // of the previous tick
+  std::map<int, Claim> claims;
+  while (!w.finished()) {
+    const std::vector<SensorFrame> frames = w.sense();
+    const std::vector<int> live = w.live_ids();
+    std::map<int, Command> cmds;
+    std::map<int, Perception> next_perceptions;
+    std::map<int, Claim> next_claims;
+    for (const SensorFrame& f : frames) {
+      if (is_target_id(f.uav_id)) {
+        cmds[f.uav_id] = target::escape_command(f, f.uav_id - kTargetIdBase - 1, p);
+        continue;
+      }
+      agent::DecisionInput in;
+      in.frame = f;
+      in.live_ids = live;
+      for (const auto& [id, pe] : perceptions)
+        if (id != f.uav_id) in.peer_perceptions.push_back(pe);
+      for (const auto& [id, c] : claims)
+        if (id != f.uav_id) in.peer_claims.push_back(c);
+      const agent::DecisionOutput out = agents.at(f.uav_id).step(in);
+      next_perceptions[f.uav_id] = out.perception;
+      next_claims[f.uav_id] = out.claim;
+      w.record_claim(out.claim);
+      cmds[f.uav_id] = out.command;
+    }
+    perceptions = std::move(next_perceptions);
+    claims = std::move(next_claims);
+    w.step(cmds);
+  }
+  SimResult r;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.ticks = static_cast<long>(w.tick());
+  w.set_extra("wall_time_s", nlohmann::json(r.wall_s).dump());
+  r.summary_json = w.summary_json();
+  const auto j = nlohmann::json::parse(r.summary_json);
+  r.success = j.value("success", false);
+  if (j.contains("time_to_roundup") && j["time_to_roundup"].is_number()) r.time_to_roundup = j["time_to_roundup"];
+  if (!out_dir.empty()) w.write_outputs(out_dir);
+  return r;
+}
+
+}  // namespace roundup::launch

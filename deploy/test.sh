@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Sets up (deploy/setup.sh) and runs every test: unit, component and
+# multi-process (ctest). Extra arguments go to ctest (e.g. -L unit).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[[ "${ROUNDUP_SKIP_SETUP:-0}" == 1 ]] || bash deploy/setup.sh
+cd build
+# The multi-process tests start 13 processes each: run them one at a time.
+ctest --output-on-failure --timeout 600 "$@"

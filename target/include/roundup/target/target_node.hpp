@@ -1,0 +1,31 @@
+// The target-UAV process: reads the scenario, the clock and its own sensor
+// frames (content-filtered by id); writes its command (escape behaviour).
+#pragma once
+
+#include <atomic>
+#include <memory>
+
+#include "roundup/common/dds_node.hpp"
+
+namespace roundup::target {
+
+struct TargetOptions {
+  int id = 101;                  ///< target id (101..100+m)
+  int domain = 0;
+  double startup_timeout = 30.0;
+  double world_lost_exit = 3.0;
+};
+
+class TargetApp {
+ public:
+  explicit TargetApp(const TargetOptions& opt);
+  int run();
+  void stop();
+
+ private:
+  TargetOptions opt_;
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<dds::Node> node_;
+};
+
+}  // namespace roundup::target

@@ -263,19 +263,20 @@ ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, cons
 
 namespace {
 
-// Smallest clearance (m, beyond radii and margin already subtracted by the
-// caller's threshold) along a constant (v, omega) roll-out.
+// Smallest clearance (m, beyond the bodies' radii) along a constant
+// (v, omega) roll-out over the horizon, the sensed moving things continuing
+// at their sensed velocities.
 double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
-                         const UavParams& up, const ArenaParams& arena) {
+                         const UavParams& up) {
   const double dt = 0.1;
   const int steps = std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / dt)));
   Vec2 x = in.position;
   double th = in.heading;
   double worst = INFINITY;
   for (int s = 1; s <= steps; ++s) {
+    const double t = s * dt;
     th += omega * dt;
     x += v * dt * Vec2(std::cos(th), std::sin(th));
-    const double t = s * dt;
     // Moving things may change course within the horizon (dynamic obstacles
     // redraw their velocity, targets dodge): their clearance shrinks by a
     // bound that grows with the look-ahead time.
@@ -287,8 +288,9 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
     for (const auto& n : in.targets)
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
-    worst = std::min({worst, x.x() - up.radius, arena.width - x.x() - up.radius, x.y() - up.radius,
-                      arena.height - x.y() - up.radius});
+    // The arena walls are virtual (the world keeps every UAV inside and only
+    // counts the contact), so they are left to the wall repulsion and the
+    // braking cap: ranking them with real collisions froze UAVs in corners.
   }
   return worst;
 }
@@ -296,11 +298,11 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
 }  // namespace
 
 UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd, const Vec2& desired,
-                              const ControlParams& cp, const UavParams& up, const ArenaParams& arena,
+                              const ControlParams& cp, const UavParams& up, const ArenaParams& /*arena: walls are left to the law*/,
                               bool* changed) {
   if (changed) *changed = false;
   if (cp.safety_horizon <= 0.0) return cmd;
-  if (rollout_clearance(in, cmd.v, cmd.omega, cp, up, arena) >= cp.safety_margin) return cmd;
+  if (rollout_clearance(in, cmd.v, cmd.omega, cp, up) >= cp.safety_margin) return cmd;
   // Two tiers: commands that keep the full margin; if there is none (the
   // UAV is already inside it), commands that keep a quarter of it, so that
   // it can creep out along the obstacle instead of freezing at v = 0, where a
@@ -313,7 +315,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     const double w_max = up.r_min > 0 ? v / up.r_min : 0.0;
     for (int iw = -4; iw <= 4; ++iw) {
       const double w = w_max * iw / 4.0;
-      const double clear = rollout_clearance(in, v, w, cp, up, arena);
+      const double clear = rollout_clearance(in, v, w, cp, up);
       // Closest to what the law wanted: the velocity after a quarter of the
       // horizon against the desired one.
       const double th = in.heading + w * cp.safety_horizon * 0.25;

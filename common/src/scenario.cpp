@@ -530,6 +530,8 @@ std::vector<Field> make_fields() {
             "longest wait for every process to discover its peers"),
       field(runtime, "lost_remove_after", &R::lost_remove_after, non_negative(), "s",
             "a lost UAV hovers this long (sim time), then is removed"),
+      field(runtime, "time_scale", &R::time_scale, closed(0.01, 100), "",
+            "realtime clock: simulated seconds per wall-clock second (1 = real time)"),
   };
   // Each ordering rule shows on both of its fields.
   for (Field& x : f) {

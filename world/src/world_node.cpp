@@ -105,7 +105,7 @@ int WorldApp::run() {
   const bool lockstep = p.clock == ClockMode::Lockstep;
   // Claims are drained whenever commands arrive; they need not wake the loop.
   node.set_wakeup(claim_r, false);
-  const auto period = std::chrono::duration<double>(p.time.dt);
+  const auto period = std::chrono::duration<double>(p.time.dt / p.runtime.time_scale);
   std::vector<double> tick_ms;       // world compute per tick
   std::vector<double> wait_ms;       // lockstep: wait for commands per tick
   uint64_t samples_in = 0, samples_out = 1;

@@ -144,6 +144,7 @@ struct RuntimeParams {
   double peer_wait = 0.5;        ///< s, lockstep: longest wait for a peer's previous-tick messages
   double startup_timeout = 30.0; ///< s, longest wait for every process to discover its peers
   double lost_remove_after = 5.0;///< s (sim), a lost UAV hovers this long, then is removed
+  double time_scale = 1.0;       ///< realtime clock: simulated seconds per wall second
 };
 
 struct Params {

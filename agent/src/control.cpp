@@ -245,8 +245,8 @@ ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, cons
       const double dist_c = los.norm();
       if (dist_c < kTiny) return;
       const double r = dist_c - 2.0 * up.radius - cp.brake_margin;
-      if (h.dot(los) <= 0.0) return;
       const double cos_h = h.dot(los / dist_c);
+      if (cos_h <= 1e-6) return;  // abeam or behind: not closing along the heading
       t.speed_cap = std::min(t.speed_cap, std::max(safe_braking_speed(r, cp.brake_accel, cp.brake_gain) / cos_h,
                                                    0.0));
     };

@@ -326,8 +326,12 @@ TEST(ComputeTerms, HandCombination) {
   expect_vec(t.target_clearance, 0.0, -1.2);
   // (10 - 0.6, 0.5 - 1.2)
   expect_vec(t.total, 9.4, -0.7);
-  // nothing to brake for: the walls are 98 m away
-  EXPECT_NEAR(t.speed_cap, 10.0, kEps);
+  // braking for the neighbour dead ahead (heading 0): free distance
+  // 3 - 2 * 1 (radii) - 1 (margin) = 0 -> D(0) = 0, so the cap is 0
+  EXPECT_NEAR(t.speed_cap, 0.0, kEps);
+  // with the UAV facing away from it, nothing to brake for (walls 98 m away)
+  in.heading = kPi;
+  EXPECT_NEAR(compute_terms(in, cp, up, arena).speed_cap, 10.0, kEps);
 }
 
 TEST(ComputeTerms, SingleNeighbourIsNearestOnly) {
@@ -379,13 +383,21 @@ TEST(ComputeTerms, NeverStuckWhenLeavingAnObstacle) {
   const ControlTerms t = compute_terms(in, cp, up, arena);
   EXPECT_LT(t.total.x(), 0.0);
   EXPECT_NEAR(t.speed_cap, up.v_max, kEps);
+  // facing away from it (heading pi): leaves at once
+  in.heading = kPi;
   const UnicycleCommand c = compute_command(in, cp, up, arena);
   EXPECT_GT(c.v, 0.0);
-  // pointing into it (heading 0) while wanting to leave: still moves to turn
+  // pointing into it (heading 0) with room to turn (surface 8 m away): the
+  // braking cap does not freeze it, it moves and turns
   in.heading = 0.0;
+  in.obstacles = {obstacle(68, 100, 10)};
   const UnicycleCommand c2 = compute_command(in, cp, up, arena);
   EXPECT_GT(c2.v, 0.0);
   EXPECT_GT(std::abs(c2.omega), 0.0);
+  // pointing into it 2 m away: any forward motion, even the tightest turn
+  // (R_min = 5 m), enters it, so the safety layer stops the UAV
+  in.obstacles = {obstacle(62, 100, 10)};
+  EXPECT_EQ(compute_command(in, cp, up, arena).v, 0.0);
 }
 
 TEST(ComputeTerms, BrakingTowardsAWall) {
@@ -477,6 +489,7 @@ TEST(ClosedLoop, RotationalFieldLeavesTheLocalMinimum) {
   const Pose trap{Vec2(50.0 - lo, 100.0), 0.0};
   ControlParams no_rot;
   no_rot.k_rot = 0.0;
+  no_rot.safety_horizon = 0.0;
   {
     ControlInput in;
     in.position = trap.p;
@@ -490,7 +503,10 @@ TEST(ClosedLoop, RotationalFieldLeavesTheLocalMinimum) {
   const LoopResult r0 = run_goal_behind_obstacle(no_rot, trap);
   EXPECT_GT(r0.final_distance, 40.0);
   // with it, the UAV leaves, passes the obstacle and reaches the goal
-  const LoopResult r = run_goal_behind_obstacle(ControlParams{}, trap);
+  // (the paper's law alone: the safety layer is tested on its own below)
+  ControlParams law;
+  law.safety_horizon = 0.0;
+  const LoopResult r = run_goal_behind_obstacle(law, trap);
   EXPECT_LT(r.final_distance, 3.0);
   EXPECT_GT(r.min_surface_distance, UavParams{}.radius);
 }
@@ -518,6 +534,58 @@ TEST(ClosedLoop, PursuerFollowsAGoalMovingAtSixMetresPerSecond) {
   // a proportional pursuer lags about v / k_att = 6 m behind; it must stay
   // close over the whole second half
   EXPECT_LT(worst_late, 10.0);
+}
+
+// ---------------------------------------------------------------- safety layer
+
+TEST(SafetyFilter, KeepsANominalCommandThatIsSafe) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  const UnicycleCommand nominal{10.0, 0.0};
+  bool changed = true;
+  const UnicycleCommand c = safety_filter(in, nominal, Vec2(10, 0), cp, up, arena, &changed);
+  EXPECT_FALSE(changed);
+  EXPECT_EQ(c.v, 10.0);
+  EXPECT_EQ(c.omega, 0.0);
+}
+
+TEST(SafetyFilter, AvoidsAHeadOnUav) {
+  // Two UAVs 12 m apart flying at each other at 10 m/s: the nominal command
+  // closes the gap in 0.5 s. The filtered one keeps the margin over the
+  // horizon (the other holds its course).
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.heading = 0.0;
+  in.uavs = {NeighbourView{2, Vec2(112, 100), Vec2(-10, 0)}};
+  bool changed = false;
+  const UnicycleCommand c = safety_filter(in, {10.0, 0.0}, Vec2(10, 0), cp, up, arena, &changed);
+  EXPECT_TRUE(changed);
+  // roll it out by hand against the other's straight line
+  Vec2 x = in.position;
+  double th = in.heading, worst = 1e9;
+  for (int s = 1; s <= 15; ++s) {
+    th += c.omega * 0.1;
+    x += c.v * 0.1 * Vec2(std::cos(th), std::sin(th));
+    worst = std::min(worst, (x - Vec2(112 - 10 * 0.1 * s, 100)).norm() - 2.0);
+  }
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LE(std::abs(c.omega), c.v / up.r_min + 1e-12);
+}
+
+TEST(SafetyFilter, OffWhenTheHorizonIsZero) {
+  ControlParams cp;
+  cp.safety_horizon = 0.0;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.uavs = {NeighbourView{2, Vec2(101.5, 100), Vec2(0, 0)}};
+  const UnicycleCommand c = safety_filter(in, {10.0, 0.0}, Vec2(10, 0), cp, UavParams{}, ArenaParams{});
+  EXPECT_EQ(c.v, 10.0);
 }
 
 }  // namespace

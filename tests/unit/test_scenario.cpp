@@ -281,7 +281,7 @@ TEST(Scenario, SmokeScenarioIsSmall) {
   EXPECT_EQ(p.target.count, 1);
   EXPECT_EQ(p.obstacles.static_count, 0);
   EXPECT_EQ(p.obstacles.dynamic_count, 0);
-  EXPECT_EQ(p.time.t_max, 30.0);
+  EXPECT_EQ(p.time.t_max, 60.0);
   EXPECT_EQ(p.start.min, 60.0);
   EXPECT_EQ(p.start.max, 140.0);
 }
@@ -393,7 +393,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 79u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 85u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;

@@ -31,6 +31,7 @@ Params bare(int n, int m) {
   p.obstacles.dynamic_count = 0;
   p.noise.heading_sigma_deg = 0;
   p.noise.position_sigma = 0;
+  p.noise.relative_sigma = 0;
   p.noise.velocity_sigma = 0;
   return p;
 }
@@ -828,6 +829,33 @@ TEST(Outputs, WriteOutputsWritesTheFilesAndAWellFormedFigure) {
   EXPECT_NE(svg.find("unit &lt;&amp;&gt; figure"), std::string::npos);
   EXPECT_LT(svg.size(), 400000u);
   fs::remove_all(dir.parent_path());
+}
+
+// The own-position error is shared by every detection of a frame (relative
+// sensing): sensed distances to neighbours are accurate to relative_sigma
+// although each sensed position is off by about position_sigma.
+TEST(Sense, OwnErrorIsSharedByTheFramesDetections) {
+  Params p = bare(2, 1);
+  p.noise.position_sigma = 3.0;
+  p.noise.relative_sigma = 0.0;
+  World w(p);
+  w.set_pose(1, Vec2(50, 50), 0.0);
+  w.set_pose(2, Vec2(70, 50), 0.0);
+  w.set_pose(101, Vec2(50, 80), 0.0);
+  double abs_err = 0;
+  for (int k = 0; k < 20; ++k) {
+    const auto frames = w.sense();
+    const SensorFrame& f = frames[0];
+    ASSERT_EQ(f.uavs.size(), 1u);
+    ASSERT_EQ(f.targets.size(), 1u);
+    // relative geometry exact ...
+    EXPECT_NEAR((f.uavs[0].position - f.position - Vec2(20, 0)).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((f.targets[0].position - f.position - Vec2(0, 30)).norm(), 0.0, 1e-9);
+    // ... absolute positions not
+    abs_err += (f.position - Vec2(50, 50)).norm();
+    w.step(hover(w));
+  }
+  EXPECT_GT(abs_err / 20, 1.0);
 }
 
 }  // namespace

@@ -267,7 +267,7 @@ namespace {
 // (v, omega) roll-out over the horizon, the sensed moving things continuing
 // at their sensed velocities.
 double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
-                         const UavParams& up) {
+                         const UavParams& up, const ArenaParams& arena) {
   const double dt = 0.1;
   const int steps = std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / dt)));
   Vec2 x = in.position;
@@ -277,6 +277,10 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
     const double t = s * dt;
     th += omega * dt;
     x += v * dt * Vec2(std::cos(th), std::sin(th));
+    // The world keeps every UAV inside the arena: one pressing into a wall
+    // slides along it, and the roll-out must predict that slide.
+    x = Vec2(std::clamp(x.x(), up.radius, arena.width - up.radius),
+             std::clamp(x.y(), up.radius, arena.height - up.radius));
     // Moving things may change course within the horizon (dynamic obstacles
     // redraw their velocity, targets dodge): their clearance shrinks by a
     // bound that grows with the look-ahead time.
@@ -289,8 +293,9 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
     for (const auto& n : in.targets)
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
     // The arena walls are virtual (the world keeps every UAV inside and only
-    // counts the contact), so they are left to the wall repulsion and the
-    // braking cap: ranking them with real collisions froze UAVs in corners.
+    // counts the contact): they are no collision, so they are not ranked
+    // here (doing so froze UAVs in corners); the law's wall term and braking
+    // cap keep UAVs off them.
   }
   return worst;
 }
@@ -298,11 +303,11 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
 }  // namespace
 
 UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd, const Vec2& desired,
-                              const ControlParams& cp, const UavParams& up, const ArenaParams& /*arena: walls are left to the law*/,
+                              const ControlParams& cp, const UavParams& up, const ArenaParams& arena,
                               bool* changed) {
   if (changed) *changed = false;
   if (cp.safety_horizon <= 0.0) return cmd;
-  if (rollout_clearance(in, cmd.v, cmd.omega, cp, up) >= cp.safety_margin) return cmd;
+  if (rollout_clearance(in, cmd.v, cmd.omega, cp, up, arena) >= cp.safety_margin) return cmd;
   // Two tiers: commands that keep the full margin; if there is none (the
   // UAV is already inside it), commands that keep a quarter of it, so that
   // it can creep out along the obstacle instead of freezing at v = 0, where a
@@ -315,7 +320,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     const double w_max = up.r_min > 0 ? v / up.r_min : 0.0;
     for (int iw = -4; iw <= 4; ++iw) {
       const double w = w_max * iw / 4.0;
-      const double clear = rollout_clearance(in, v, w, cp, up);
+      const double clear = rollout_clearance(in, v, w, cp, up, arena);
       // Closest to what the law wanted: the velocity after a quarter of the
       // horizon against the desired one.
       const double th = in.heading + w * cp.safety_horizon * 0.25;

@@ -295,7 +295,9 @@ TEST(ToUnicycle, LimitsHoldOverRandomSweep) {
 // ---------------------------------------------------------------- compute_terms
 
 TEST(ComputeTerms, HandCombination) {
-  ControlParams cp;
+  ControlParams cp;  // the hand values below use mu1 = 0.6, mu2 = 0.05
+  cp.mu1 = 0.6;
+  cp.mu2 = 0.05;
   UavParams up;
   ArenaParams arena;
   ControlInput in;
@@ -335,7 +337,9 @@ TEST(ComputeTerms, HandCombination) {
 }
 
 TEST(ComputeTerms, SingleNeighbourIsNearestOnly) {
-  ControlParams cp;
+  ControlParams cp;  // the hand values below use mu1 = 0.6, mu2 = 0.05
+  cp.mu1 = 0.6;
+  cp.mu2 = 0.05;
   UavParams up;
   ArenaParams arena;
   ControlInput in;

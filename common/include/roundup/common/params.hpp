@@ -94,8 +94,8 @@ struct NoiseParams {
 /// Mission-UAV control law (section 3.1 of the main paper, Chang, Cao).
 struct ControlParams {
   double k_att = 1.0;        ///< 1/s, slot attraction (8)
-  double mu1 = 0.6;          ///< nearest-neighbour gain (12)
-  double mu2 = 0.05;         ///< farthest-neighbour gain (13)
+  double mu1 = 0.2;          ///< nearest-neighbour gain (12)
+  double mu2 = 0.02;         ///< farthest-neighbour gain (13)
   double r1 = 4.0;           ///< m, repulsion region boundary R1
   double r2 = 10.0;          ///< m, equilibrium region boundary R2
   double r3 = 40.0;          ///< m, attraction region boundary R3

@@ -145,6 +145,11 @@ UnicycleCommand to_unicycle(const Vec2& desired, double heading, double v_cap,
   if (norm < kTiny || !(v_des > 0.0)) return {0.0, 0.0};
   // Heading error to the desired direction.
   const double e = wrap_angle(std::atan2(desired.y(), desired.x()) - heading);
+  // A small request behind the UAV: hover instead (ours). Turning round
+  // takes a loop of radius R_min whatever the speed, which moves the UAV
+  // much farther than the correction asked for; near its slot the sensing
+  // noise makes such requests every tick, and the UAV would circle.
+  if (v_des < cp.hover_below && std::abs(e) > kPi / 2) return {0.0, 0.0};
   // Slow down when pointing the wrong way, but keep min(v_des, v_turn_min)
   // so that the turn itself stays possible (|omega| <= v / R_min).
   const double v = std::max(v_des * std::max(0.0, std::cos(e)), std::min(v_des, cp.v_turn_min));

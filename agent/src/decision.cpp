@@ -101,8 +101,33 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
   return in;
 }
 
-DecisionOutput AgentCore::step(const DecisionInput& in) {
+SensorFrame AgentCore::filter_own_position(const SensorFrame& raw) {
+  // Own position: dead reckoning from its last command, corrected towards
+  // the noisy fix (a fixed-gain complementary filter, ours). The frame's
+  // detections share the fix's error, so they are moved by the same offset:
+  // relative geometry stays exact, absolute noise drops by about
+  // sqrt(alpha / (2 - alpha)).
+  const double alpha = p_.noise.own_filter_gain;
+  if (!own_estimate_ || alpha >= 1.0) {
+    own_estimate_ = raw.position;
+  } else {
+    const Vec2 predicted =
+        *own_estimate_ + last_v_ * p_.time.dt * Vec2(std::cos(raw.heading), std::sin(raw.heading));
+    own_estimate_ = predicted + alpha * (raw.position - predicted);
+  }
+  const Vec2 offset = *own_estimate_ - raw.position;
+  SensorFrame f = raw;
+  f.position += offset;
+  for (auto& d : f.targets) d.position += offset;
+  for (auto& d : f.uavs) d.position += offset;
+  for (auto& o : f.obstacles) o.position += offset;
+  return f;
+}
+
+DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   DecisionOutput out;
+  DecisionInput in = raw_in;
+  in.frame = filter_own_position(raw_in.frame);
   const int64_t k = in.frame.tick;
   const auto is_live = [&](int id) {
     return std::binary_search(in.live_ids.begin(), in.live_ids.end(), id);
@@ -163,6 +188,7 @@ DecisionOutput AgentCore::step(const DecisionInput& in) {
   const UnicycleCommand nominal = to_unicycle(desired, in.frame.heading, out.terms.speed_cap, p_.uav, p_.control);
   const UnicycleCommand cmd = safety_filter(ci, nominal, desired, p_.control, p_.uav, p_.arena, &out.safety_override);
   out.command = Command{id_, k, cmd.v, cmd.omega};
+  last_v_ = cmd.v;
 
   // 5. What it perceives itself, and its claim.
   out.perception.uav_id = id_;

@@ -468,6 +468,8 @@ std::vector<Field> make_fields() {
             "each detection's error relative to the sensing UAV"),
       field(noise, "velocity_sigma", &N::velocity_sigma, non_negative(), "m/s",
             "noise of sensed velocities"),
+      field(noise, "own_filter_gain", &N::own_filter_gain, open_closed(0, 1), "",
+            "mission UAVs filter their own position fix with this gain (1 = raw fix)"),
 
       field(control, "k_att", &C::k_att, non_negative(), "1/s", "slot attraction (8)"),
       field(control, "mu1", &C::mu1, non_negative(), "", "nearest-neighbour gain (12)"),
@@ -495,6 +497,8 @@ std::vector<Field> make_fields() {
       field(control, "k_heading", &C::k_heading, positive(), "1/s", "heading-error gain for omega"),
       field(control, "v_turn_min", &C::v_turn_min, non_negative(), "m/s",
             "speed kept while turning so omega is possible"),
+      field(control, "hover_below", &C::hover_below, non_negative(), "m/s",
+            "a smaller desired speed pointing behind the UAV makes it hover instead of looping"),
       field(control, "smoothing", &C::smoothing, "",
             "online Bezier smoothing of the reference heading"),
       field(control, "safety_horizon", &C::safety_horizon, non_negative(), "s",

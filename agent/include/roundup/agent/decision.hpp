@@ -54,6 +54,7 @@ class AgentCore {
  private:
   allocator::Allocation allocate(const std::vector<allocator::PursuerState>& pursuers,
                                  const std::vector<allocator::TargetTrack>& tracks, int64_t tick) const;
+  SensorFrame filter_own_position(const SensorFrame& raw);
   ControlInput control_input(const SensorFrame& frame,
                              const std::vector<allocator::PursuerState>& pursuers) const;
 
@@ -66,6 +67,8 @@ class AgentCore {
   std::optional<Perception> own_previous_;
   std::optional<Claim> own_previous_claim_;
   std::deque<Vec2> desired_history_;  // for the optional Bezier smoothing
+  std::optional<Vec2> own_estimate_;  // filtered own position
+  double last_v_ = 0.0;               // m/s, its last commanded speed
 };
 
 /// Input digest: FNV-1a of the fused picture and of the pursuers' states.

@@ -89,6 +89,9 @@ struct NoiseParams {
   double position_sigma = 1.0;     ///< m, a UAV's own position error, shared by its detections
   double relative_sigma = 0.2;     ///< m, each detection's error relative to the sensing UAV
   double velocity_sigma = 0.5;     ///< m/s, sensed velocities
+  /// Mission UAVs filter their own position fix: estimate += gain *
+  /// (fix - dead-reckoned estimate); 1 = use the raw fix.
+  double own_filter_gain = 1.0;
 };
 
 /// Mission-UAV control law (section 3.1 of the main paper, Chang, Cao).
@@ -112,6 +115,7 @@ struct ControlParams {
   double brake_margin = 1.0; ///< m, clearance kept beyond the bodies' radii
   double k_heading = 3.0;    ///< 1/s, heading-error gain for omega
   double v_turn_min = 2.0;   ///< m/s, speed kept while turning so omega is possible
+  double hover_below = 2.0;  ///< m/s, a smaller request pointing behind the UAV makes it hover
   bool smoothing = false;    ///< Bezier smoothing of the reference heading (online)
   /// Safety layer (ours, after the paper's law): the command is rolled out
   /// this far ahead against the sensed obstacles, walls and UAVs (constant

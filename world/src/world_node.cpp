@@ -156,7 +156,10 @@ int WorldApp::run() {
     cm.roster_version(static_cast<uint32_t>(live.size()));
     for (int id : live) cm.live_ids().push_back(static_cast<uint16_t>(id));
     clock_w->write(&cm);
+    // Ground truth for observers only: skipped while nobody subscribes.
+    const bool observed = dds::matched(state_w) > 0;
     for (const auto& b : world.bodies()) {
+      if (!observed) break;
       msg::State s;
       s.uav_id(static_cast<uint16_t>(b.id));
       s.tick(world.tick());
@@ -169,7 +172,7 @@ int WorldApp::run() {
       s.assigned_target(b.assigned_target);
       state_w->write(&s);
     }
-    samples_out += frames.size() + 1 + world.bodies().size();
+    samples_out += frames.size() + 1 + (observed ? world.bodies().size() : 0);
     const double sense_ms = std::chrono::duration<double, std::milli>(steady::now() - t0).count();
 
     // Collect this tick's commands: lockstep waits for every live UAV (at

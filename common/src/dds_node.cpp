@@ -78,7 +78,14 @@ struct TopicQos {
   bool keep_all = false;
   int depth = 1;         // writer side, per instance
   int reader_depth = 1;  // reader side, per instance
+  bool periodic = false; // one sample per UAV per tick: Deadline QoS applies
 };
+
+// Deadline of the periodic topics (DESIGN.md: loss of a peer is seen with a
+// short participant lease plus Deadline QoS). Wall-clock seconds: one tick is
+// milliseconds in lockstep and dt in realtime, so a UAV silent for this long
+// is gone either way; the world counts missed deadlines per UAV.
+constexpr double kPeriodicDeadline = 2.0;
 
 TopicQos topic_qos(TopicKind k) {
   TopicQos q;
@@ -89,13 +96,20 @@ TopicQos topic_qos(TopicKind k) {
       q.transient_local = true;
       q.keep_all = true;
       break;
-    case TopicKind::State: q.reliable = false; break;
+    case TopicKind::State:
+      q.reliable = false;
+      break;
+    case TopicKind::Sensor:
+    case TopicKind::Command:
+      q.periodic = true;
+      break;
     case TopicKind::Perception:
     case TopicKind::Claim:
       // Writers keep the last sample per UAV as designed. Readers keep 4:
       // in lockstep a peer may publish tick k+1 before this reader has taken
       // tick k, and the decision of tick k+1 needs exactly tick k.
       q.reader_depth = 4;
+      q.periodic = true;
       break;
     default: break;
   }
@@ -125,6 +139,7 @@ void apply_common(Q& qos, const TopicQos& q, int max_uavs, bool key, int depth) 
   // payloads on demand instead of preallocating the type's maximum size.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
+  if (q.periodic) qos.deadline().period = to_duration(kPeriodicDeadline);
 }
 
 // The content filter of the sensor readers: "uav_id = %0". Fast DDS's

@@ -18,6 +18,7 @@
 namespace roundup::world {
 
 using dds::TopicKind;
+namespace fdds = dds::fdds;
 using steady = std::chrono::steady_clock;
 
 namespace {
@@ -108,7 +109,7 @@ int WorldApp::run() {
   const auto period = std::chrono::duration<double>(p.time.dt / p.runtime.time_scale);
   std::vector<double> tick_ms;       // world compute per tick
   std::vector<double> wait_ms;       // lockstep: wait for commands per tick
-  uint64_t samples_in = 0, samples_out = 1;
+  uint64_t samples_in = 0, samples_out = 1, deadline_missed = 0;
   const auto publish_events = [&] {
     for (const auto& e : world.take_new_events()) {
       msg::Event em = dds::to_msg(e);
@@ -216,6 +217,18 @@ int WorldApp::run() {
       latest.clear();
       next_tick += std::chrono::duration_cast<steady::duration>(period);
     }
+    {
+      // Deadline QoS on roundup/command: a UAV without a command for 2 s.
+      fdds::RequestedDeadlineMissedStatus st;
+      command_r->get_requested_deadline_missed_status(st);
+      if (st.total_count_change > 0) {
+        deadline_missed += static_cast<uint64_t>(st.total_count_change);
+        msg::Command key;
+        int id = -1;
+        if (command_r->get_key_value(&key, st.last_instance_handle) == ReturnCode_t::RETCODE_OK) id = key.uav_id();
+        spdlog::warn("deadline missed on roundup/command{}: no command for 2 s", id >= 0 ? " by uav " + std::to_string(id) : "");
+      }
+    }
     const auto t1 = steady::now();
     const int64_t before = world.tick();
     world.step(cmds);
@@ -248,6 +261,7 @@ int WorldApp::run() {
   world.set_extra("dds_samples",
                   nlohmann::json({{"world_written", samples_out}, {"world_received", samples_in}}).dump());
   world.set_extra("interrupted", stop_.load() ? "true" : "false");
+  world.set_extra("command_deadlines_missed", std::to_string(deadline_missed));
   if (!opt_.out_dir.empty()) {
     world.write_outputs(opt_.out_dir);
     spdlog::info("outputs written to {}", opt_.out_dir);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : roundup::kExitBadInput;
   }
   roundup::setup_logging("agent " + std::to_string(opt.id), level);
+  roundup::block_stop_signals();  // before any DDS thread exists
   std::unique_ptr<roundup::agent::AgentApp> agent;
   try {
     agent = std::make_unique<roundup::agent::AgentApp>(opt);

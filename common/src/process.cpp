@@ -13,13 +13,25 @@
 
 namespace roundup {
 
-int run_process(const std::function<int()>& run, const std::function<void()>& stop) {
+namespace {
+sigset_t stop_signals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGUSR1);  // used only to end the signal thread
+  return set;
+}
+}  // namespace
+
+void block_stop_signals() {
+  const sigset_t set = stop_signals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+int run_process(const std::function<int()>& run, const std::function<void()>& stop) {
+  block_stop_signals();
+  const sigset_t set = stop_signals();
   std::atomic<bool> done{false};
   std::thread signals([&] {
     while (true) {

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : roundup::kExitBadInput;
   }
   roundup::setup_logging("target " + std::to_string(opt.id), level);
+  roundup::block_stop_signals();  // before any DDS thread exists
   std::unique_ptr<roundup::target::TargetApp> target;
   try {
     target = std::make_unique<roundup::target::TargetApp>(opt);

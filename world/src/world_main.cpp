@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : roundup::kExitBadInput;
   }
   roundup::setup_logging("world", level);
+  roundup::block_stop_signals();  // before any DDS thread exists
   std::unique_ptr<roundup::world::WorldApp> world;
   try {
     world = std::make_unique<roundup::world::WorldApp>(opt);

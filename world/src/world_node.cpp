@@ -140,6 +140,17 @@ int WorldApp::run() {
     }
   };
 
+  // Claims are recorded in (tick, uav id) order just before each step, so
+  // that the events they raise (allocation switches) come out in the same
+  // order as in the one-process runner, whatever order they arrived in.
+  std::vector<Claim> pending_claims;
+  const auto record_pending_claims = [&] {
+    std::sort(pending_claims.begin(), pending_claims.end(), [](const Claim& a, const Claim& b) {
+      return a.tick != b.tick ? a.tick < b.tick : a.uav_id < b.uav_id;
+    });
+    for (const auto& c : pending_claims) world.record_claim(c);
+    pending_claims.clear();
+  };
   const auto t_run = steady::now();
   auto next_tick = steady::now();
   std::map<int, Command> latest;  // realtime: newest command per UAV
@@ -187,7 +198,7 @@ int WorldApp::run() {
       cmd_in.clear();
       claim_in.clear();
       samples_in += dds::take_all(command_r, cmd_in) + dds::take_all(claim_r, claim_in);
-      for (const auto& c : claim_in) world.record_claim(dds::from_msg(c));
+      for (const auto& c : claim_in) pending_claims.push_back(dds::from_msg(c));
       for (const auto& c : cmd_in) {
         const Command cmd = dds::from_msg(c);
         if (lockstep && cmd.tick == world.tick()) cmds[cmd.uav_id] = cmd;
@@ -229,6 +240,7 @@ int WorldApp::run() {
         spdlog::warn("deadline missed on roundup/command{}: no command for 2 s", id >= 0 ? " by uav " + std::to_string(id) : "");
       }
     }
+    record_pending_claims();
     const auto t1 = steady::now();
     const int64_t before = world.tick();
     world.step(cmds);
@@ -240,7 +252,8 @@ int WorldApp::run() {
   // Drain late claims of the last tick, then tell everyone the run is over.
   claim_in.clear();
   dds::take_all(claim_r, claim_in);
-  for (const auto& c : claim_in) world.record_claim(dds::from_msg(c));
+  for (const auto& c : claim_in) pending_claims.push_back(dds::from_msg(c));
+  record_pending_claims();
   publish_events();
   publish_status();
   msg::Clock fin;
@@ -261,6 +274,7 @@ int WorldApp::run() {
   world.set_extra("dds_samples",
                   nlohmann::json({{"world_written", samples_out}, {"world_received", samples_in}}).dump());
   world.set_extra("interrupted", stop_.load() ? "true" : "false");
+  if (stop_.load() && !world.finished()) world.set_extra("outcome", "\"interrupted\"");
   world.set_extra("command_deadlines_missed", std::to_string(deadline_missed));
   if (!opt_.out_dir.empty()) {
     world.write_outputs(opt_.out_dir);

@@ -17,6 +17,13 @@ enum ExitCode : int {
   kExitInternal = 5,      ///< an unexpected error (message on stderr)
 };
 
+/// Block SIGINT/SIGTERM in the calling thread, so that every thread it
+/// starts afterwards (Fast DDS's included) inherits the mask and the signals
+/// reach only run_process's signal thread. Call it first in main, before any
+/// DDS entity exists: a signal delivered to a DDS thread would kill the
+/// process with its default action.
+void block_stop_signals();
+
 /// Block SIGINT/SIGTERM, run `run` on this thread while a signal thread
 /// waits for them and calls `stop`. Exceptions from `run` are logged and
 /// give kExitInternal (std::invalid_argument: kExitBadInput).

@@ -1,1 +1,10 @@
-# (filled in as the tests land)
+# Component tests (label `component`): one process's core driven with
+# scripted inputs or the in-memory lockstep bus, no DDS.
+#  - test_decision.cpp: AgentCore::step (agreement, tick 0, lone pursuer,
+#    search ring, greedy, finite/bounded commands on random frames)
+#  - test_sim_runner.cpp: run_in_process on deploy/scenarios/smoke.yaml
+roundup_gtest(test_component component
+  SOURCES component/test_decision.cpp component/test_sim_runner.cpp
+  LIBS roundup_agent_core roundup_sim_lib nlohmann_json::nlohmann_json)
+target_compile_definitions(test_component PRIVATE
+  ROUNDUP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")

@@ -1,1 +1,34 @@
-# (filled in as the tests land)
+# Multi-process tests (label `system`): tests/system/launch_test.py runs the
+# real roundup-launch (world, mission UAVs, targets as processes over Fast
+# DDS) and roundup-sim, and checks exit codes, summary.json, the output
+# files, that no process is left and that no shared-memory file of the run's
+# DDS domain stays in /dev/shm. Each test picks its own DDS domains from its
+# index and the driver's pid. RUN_SERIAL: each one spawns many processes.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+set(ROUNDUP_SYSTEM_DRIVER ${CMAKE_CURRENT_LIST_DIR}/launch_test.py)
+set(ROUNDUP_SYSTEM_INDEX 0)
+
+# roundup_system_test(CASE TIMEOUT_S): one case of launch_test.py.
+function(roundup_system_test case timeout)
+  math(EXPR index "${ROUNDUP_SYSTEM_INDEX} + 1")
+  set(ROUNDUP_SYSTEM_INDEX ${index} PARENT_SCOPE)
+  add_test(NAME system.${case}
+    COMMAND ${Python3_EXECUTABLE} ${ROUNDUP_SYSTEM_DRIVER} ${case}
+      --index ${index}
+      --launch $<TARGET_FILE:roundup-launch>
+      --sim $<TARGET_FILE:roundup-sim>
+      --scenarios ${PROJECT_SOURCE_DIR}/deploy/scenarios
+      --out ${CMAKE_CURRENT_BINARY_DIR}/system-out/${case})
+  set_tests_properties(system.${case} PROPERTIES
+    LABELS system TIMEOUT ${timeout} RUN_SERIAL TRUE)
+endfunction()
+
+roundup_system_test(smoke 120)        # smoke.yaml lockstep: outputs, CSV, SVG
+roundup_system_test(default 180)      # dispersed-mixed.yaml (9 vs 3, obstacles), claim agreement
+roundup_system_test(realtime 120)     # realtime clock, time_scale 4
+roundup_system_test(equivalence 240)  # roundup-sim == roundup-launch (smoke, formation-free seed 2)
+roundup_system_test(bad_input 120)    # exit 2, the key named, nothing spawned
+roundup_system_test(greedy 180)       # --method greedy over DDS
+roundup_system_test(ctrl_c 120)       # SIGINT during a realtime run
+roundup_system_test(parallel 240)     # two runs at once on two domains

@@ -1,0 +1,550 @@
+// Component tests of the mission UAV's decision step (AgentCore::step), fed
+// scripted sensor frames and peer messages: no DDS, no world. What a user of
+// the swarm would check: pursuers with the same messages agree on the
+// allocation and take distinct slots, a lone pursuer goes for the target it
+// sees, nobody stands still when no target is known, greedy has no capacity,
+// and the command is always finite and within the UAV's limits.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "roundup/agent/decision.hpp"
+#include "roundup/common/rng.hpp"
+
+namespace roundup::agent {
+namespace {
+
+Params params(int n_uavs, int n_targets, Method method = Method::Hungarian) {
+  Params p;
+  p.uav.count = n_uavs;
+  p.target.count = n_targets;
+  p.obstacles.static_count = 0;
+  p.obstacles.dynamic_count = 0;
+  p.method = method;
+  return p;
+}
+
+Detection det(int id, const Vec2& pos, const Vec2& vel = Vec2(0, 0)) {
+  Detection d;
+  d.uav_id = id;
+  d.position = pos;
+  d.velocity = vel;
+  return d;
+}
+
+SensorFrame frame(int id, int64_t tick, const Vec2& pos, double heading,
+                  std::vector<Detection> targets = {}, std::vector<Detection> uavs = {}) {
+  SensorFrame f;
+  f.uav_id = id;
+  f.tick = tick;
+  f.sim_time_ns = tick * 100'000'000;
+  f.position = pos;
+  f.heading = heading;
+  f.targets = std::move(targets);
+  f.uavs = std::move(uavs);
+  return f;
+}
+
+// Mission ids 1..n and target ids 101..100+m: every body the world integrates.
+std::vector<int> live(int n_uavs, int n_targets) {
+  std::vector<int> ids;
+  for (int i = 0; i < n_uavs; ++i) ids.push_back(mission_id(i));
+  for (int j = 0; j < n_targets; ++j) ids.push_back(target_id(j));
+  return ids;
+}
+
+// The scripted kinematics of the test: one explicit Euler step of the unicycle.
+void advance(Vec2& pos, double& heading, const Command& c, double dt) {
+  pos += c.v * dt * Vec2(std::cos(heading), std::sin(heading));
+  heading = wrap_angle(heading + c.omega * dt);
+}
+
+std::string describe(const Claim& c) {
+  std::ostringstream s;
+  s << "uav " << c.uav_id << " tick " << c.tick << ": target " << c.target_id << " cluster " << c.cluster
+    << " slot " << c.slot << " version " << c.version << " alloc digest " << c.allocation_digest
+    << " input digest " << c.input_digest;
+  return s.str();
+}
+
+// Every mission UAV a real AgentCore, on a lockstep "bus" that hands each one
+// its own frame of tick k and every peer's perception and claim of tick k-1,
+// as the DDS nodes and run_in_process do. Frames are scripted: every UAV
+// sees every target and every other UAV exactly (no noise).
+struct MiniSwarm {
+  Params p;
+  std::vector<int> ids;
+  std::map<int, AgentCore> cores;
+  std::map<int, Vec2> pos;
+  std::map<int, double> heading;
+  std::map<int, Vec2> targets;  // fixed positions
+  std::map<int, Perception> last_perception;
+  std::map<int, Claim> last_claim;
+  std::map<int, DecisionOutput> out;
+  int64_t tick = 0;
+
+  MiniSwarm(const Params& params_, const std::vector<Vec2>& starts, const std::map<int, Vec2>& targets_)
+      : p(params_), targets(targets_) {
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      const int id = mission_id(static_cast<int>(i));
+      ids.push_back(id);
+      cores.emplace(id, AgentCore(id, p));
+      pos[id] = starts[i];
+      heading[id] = 0.0;
+    }
+  }
+
+  void step() {
+    std::vector<int> live_ids = ids;
+    for (const auto& [t, _] : targets) live_ids.push_back(t);
+    std::sort(live_ids.begin(), live_ids.end());
+    std::map<int, Perception> next_p;
+    std::map<int, Claim> next_c;
+    for (int id : ids) {
+      std::vector<Detection> tds, uds;
+      for (const auto& [t, tp] : targets) tds.push_back(det(t, tp));
+      for (int o : ids)
+        if (o != id) uds.push_back(det(o, pos[o]));
+      DecisionInput in;
+      in.frame = frame(id, tick, pos[id], heading[id], tds, uds);
+      in.live_ids = live_ids;
+      for (const auto& [o, pe] : last_perception)
+        if (o != id) in.peer_perceptions.push_back(pe);
+      for (const auto& [o, c] : last_claim)
+        if (o != id) in.peer_claims.push_back(c);
+      out[id] = cores.at(id).step(in);
+      next_p[id] = out[id].perception;
+      next_c[id] = out[id].claim;
+    }
+    for (int id : ids) advance(pos[id], heading[id], out[id].command, p.time.dt);
+    last_perception = std::move(next_p);
+    last_claim = std::move(next_c);
+    ++tick;
+  }
+};
+
+// ---------------------------------------------------------------------------
+// Agreement: two UAVs with the same messages compute the same allocation.
+
+// Two AgentCores (ids 1 and 2) and a scripted third pursuer (id 3, a
+// perception and a claim per tick). Each core gets the other's outputs of
+// tick k-1 and the scripted ones, so both fuse the same set of perceptions
+// {1, 2, 3}: their input digests, allocation digests and fused pictures
+// match at every tick from 1 on, and they take distinct slots.
+TEST(DecisionAgreement, SameMessagesGiveSameAllocationAndDistinctSlots) {
+  const Params p = params(3, 1);
+  AgentCore c1(1, p), c2(2, p);
+  Vec2 x1(60, 80), x2(70, 130);
+  double h1 = 0.3, h2 = -0.4;
+  const Vec2 x3(140, 90);
+  Vec2 target(100, 100);
+  const Vec2 target_v(0.5, -0.2);
+  std::optional<Perception> p1, p2, p3;
+  std::optional<Claim> k1, k2, k3;
+
+  for (int64_t k = 0; k <= 30; ++k) {
+    SCOPED_TRACE("tick " + std::to_string(k));
+    // The two observers see the target a little differently (their own
+    // noise); equal stamps, so fusion keeps uav 1's: both must do the same.
+    SensorFrame f1 = frame(1, k, x1, h1, {det(101, target + Vec2(0.3, -0.1), target_v)},
+                           {det(2, x2), det(3, x3)});
+    SensorFrame f2 = frame(2, k, x2, h2, {det(101, target + Vec2(-0.2, 0.4), target_v)},
+                           {det(1, x1), det(3, x3)});
+    DecisionInput in1, in2;
+    in1.frame = f1;
+    in2.frame = f2;
+    in1.live_ids = in2.live_ids = live(3, 1);
+    if (p2) in1.peer_perceptions.push_back(*p2);
+    if (p3) in1.peer_perceptions.push_back(*p3);
+    if (p1) in2.peer_perceptions.push_back(*p1);
+    if (p3) in2.peer_perceptions.push_back(*p3);
+    if (k2) in1.peer_claims.push_back(*k2);
+    if (k3) in1.peer_claims.push_back(*k3);
+    if (k1) in2.peer_claims.push_back(*k1);
+    if (k3) in2.peer_claims.push_back(*k3);
+
+    const DecisionOutput o1 = c1.step(in1);
+    const DecisionOutput o2 = c2.step(in2);
+
+    if (k == 0) {
+      // Nobody has published yet: no allocation on either (see DecisionTick0).
+      EXPECT_FALSE(o1.allocated);
+      EXPECT_FALSE(o2.allocated);
+    } else {
+      ASSERT_TRUE(o1.allocated) << describe(o1.claim);
+      ASSERT_TRUE(o2.allocated) << describe(o2.claim);
+      EXPECT_EQ(o1.input_digest, o2.input_digest) << describe(o1.claim) << "\n" << describe(o2.claim);
+      EXPECT_EQ(o1.claim.input_digest, o2.claim.input_digest);
+      EXPECT_EQ(o1.claim.allocation_digest, o2.claim.allocation_digest)
+          << describe(o1.claim) << "\n" << describe(o2.claim);
+      EXPECT_NE(o1.claim.allocation_digest, 0u);
+      EXPECT_EQ(c1.picture().digest(), c2.picture().digest());
+      EXPECT_EQ(o1.claim.version, o2.claim.version);
+      // Both name the one target and hold distinct slots of its ring; the
+      // scripted third pursuer's slot (in the shared allocation) is a third one.
+      EXPECT_EQ(o1.claim.target_id, 101);
+      EXPECT_EQ(o2.claim.target_id, 101);
+      EXPECT_EQ(o1.claim.cluster, o2.claim.cluster);
+      EXPECT_GE(o1.claim.slot, 0);
+      EXPECT_GE(o2.claim.slot, 0);
+      EXPECT_NE(o1.claim.slot, o2.claim.slot) << describe(o1.claim) << "\n" << describe(o2.claim);
+      const allocator::Assignment* a3 = o1.allocation.find(3);
+      ASSERT_NE(a3, nullptr);
+      EXPECT_NE(a3->slot, o1.claim.slot);
+      EXPECT_NE(a3->slot, o2.claim.slot);
+      EXPECT_EQ(o1.allocation.find(1)->slot, o2.allocation.find(1)->slot);
+      EXPECT_EQ(o1.allocation.find(2)->slot, o2.allocation.find(2)->slot);
+    }
+
+    // Publish, then move (the UAVs with their commands, the target on its own).
+    p1 = o1.perception;
+    p2 = o2.perception;
+    k1 = o1.claim;
+    k2 = o2.claim;
+    Perception s3;
+    s3.uav_id = 3;
+    s3.tick = k;
+    s3.position = x3;
+    s3.targets.push_back(TargetObservation{101, k, target + Vec2(0.1, 0.1), target_v});
+    p3 = s3;
+    Claim cl3;
+    cl3.uav_id = 3;
+    cl3.tick = k;
+    cl3.target_id = k == 0 ? -1 : 101;
+    k3 = cl3;
+    advance(x1, h1, o1.command, p.time.dt);
+    advance(x2, h2, o2.command, p.time.dt);
+    target += target_v * p.time.dt;
+  }
+}
+
+// The digest is what tells disagreement apart: if uav 2 gets a different
+// perception of uav 1 than the one uav 1 used itself, their input digests
+// differ (so the world's claim_agreement would count the tick as a mismatch).
+TEST(DecisionAgreement, DifferentInputsGiveDifferentInputDigests) {
+  const Params p = params(2, 1);
+  AgentCore c1(1, p), c2(2, p);
+  const Vec2 x1(60, 80), x2(70, 130), target(100, 100);
+  const auto in_for = [&](int id, int64_t k, const Vec2& x) {
+    DecisionInput in;
+    in.frame = frame(id, k, x, 0.0, {det(101, target)});
+    in.live_ids = live(2, 1);
+    return in;
+  };
+  const DecisionOutput a0 = c1.step(in_for(1, 0, x1));
+  const DecisionOutput b0 = c2.step(in_for(2, 0, x2));
+  DecisionInput in1 = in_for(1, 1, x1), in2 = in_for(2, 1, x2);
+  in1.peer_perceptions.push_back(b0.perception);
+  Perception stale = a0.perception;
+  stale.position += Vec2(0.5, 0);  // not what uav 1 fused itself
+  in2.peer_perceptions.push_back(stale);
+  in1.peer_claims.push_back(b0.claim);
+  in2.peer_claims.push_back(a0.claim);
+  const DecisionOutput a1 = c1.step(in1);
+  const DecisionOutput b1 = c2.step(in2);
+  EXPECT_NE(a1.input_digest, b1.input_digest);
+  EXPECT_NE(a1.claim.input_digest, b1.claim.input_digest);
+}
+
+// Three real AgentCores on the lockstep bus: every claim of every tick from 1
+// on carries the same allocation digest, and the three slots are distinct.
+TEST(DecisionAgreement, ThreeCoresOnALockstepBusAgreeEveryTick) {
+  MiniSwarm s(params(3, 1), {Vec2(60, 60), Vec2(140, 70), Vec2(100, 150)}, {{101, Vec2(100, 100)}});
+  for (int k = 0; k < 40; ++k) {
+    s.step();
+    if (k == 0) continue;
+    SCOPED_TRACE("tick " + std::to_string(k));
+    std::set<uint64_t> digests, inputs;
+    std::set<int> slots;
+    for (int id : s.ids) {
+      digests.insert(s.out[id].claim.allocation_digest);
+      inputs.insert(s.out[id].claim.input_digest);
+      slots.insert(s.out[id].claim.slot);
+      EXPECT_EQ(s.out[id].claim.target_id, 101) << describe(s.out[id].claim);
+    }
+    EXPECT_EQ(digests.size(), 1u);
+    EXPECT_EQ(inputs.size(), 1u);
+    EXPECT_EQ(slots.size(), 3u);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Tick 0 and the first allocation.
+
+// decision.cpp fuses the perceptions of tick k-1 (its own included). At tick
+// 0 nothing has been published, not even by itself, so there are no pursuers
+// and no allocation: the claim says "none" (version 0, digest 0, target -1),
+// and the UAV flies the search ring (the picture is still empty). Its own
+// detections go out in its perception. At tick 1 without any peer it
+// allocates from its own data only: one pursuer (itself) on the target it saw.
+TEST(DecisionTick0, NoAllocationAtTick0ThenOwnDataOnly) {
+  const Params p = params(3, 1);
+  AgentCore c(1, p);
+  DecisionInput in;
+  in.frame = frame(1, 0, Vec2(60, 100), 0.0, {det(101, Vec2(100, 100))});
+  in.live_ids = live(3, 1);
+  const DecisionOutput o0 = c.step(in);
+  EXPECT_FALSE(o0.allocated);
+  EXPECT_EQ(o0.claim.uav_id, 1);
+  EXPECT_EQ(o0.claim.tick, 0);
+  EXPECT_EQ(o0.claim.version, 0u);
+  EXPECT_EQ(o0.claim.allocation_digest, 0u);
+  EXPECT_EQ(o0.claim.target_id, -1);
+  EXPECT_EQ(o0.claim.cluster, -1);
+  EXPECT_EQ(o0.claim.slot, -1);
+  EXPECT_TRUE(o0.allocation.assignments.empty());
+  EXPECT_TRUE(c.picture().empty());
+  // Its perception of tick 0 reports what it saw.
+  EXPECT_EQ(o0.perception.uav_id, 1);
+  EXPECT_EQ(o0.perception.tick, 0);
+  ASSERT_EQ(o0.perception.targets.size(), 1u);
+  EXPECT_EQ(o0.perception.targets[0].target_id, 101);
+  EXPECT_EQ(o0.perception.targets[0].stamp_tick, 0);
+  // Search ring: a goal, so a non-zero attraction and a moving command.
+  EXPECT_GT(o0.terms.attraction.norm(), 0.0);
+  EXPECT_GT(o0.command.v, 0.0);
+
+  in.frame = frame(1, 1, Vec2(60, 100), 0.0, {det(101, Vec2(100, 100))});
+  const DecisionOutput o1 = c.step(in);
+  ASSERT_TRUE(o1.allocated);
+  EXPECT_EQ(o1.claim.version, 1u);
+  EXPECT_NE(o1.claim.allocation_digest, 0u);
+  ASSERT_EQ(o1.allocation.assignments.size(), 1u) << "only its own perception is known";
+  EXPECT_EQ(o1.allocation.assignments[0].pursuer_id, 1);
+  EXPECT_EQ(o1.claim.target_id, 101);
+  EXPECT_EQ(c.picture().tracks().size(), 1u);
+}
+
+// ---------------------------------------------------------------------------
+// A lone pursuer and its target.
+
+TEST(DecisionSinglePursuer, ClaimsTheTargetItSeesAndHeadsForItsSlot) {
+  const Params p = params(1, 1);
+  AgentCore c(1, p);
+  const Vec2 x(60, 100), target(100, 100);
+  DecisionInput in;
+  in.live_ids = live(1, 1);
+  in.frame = frame(1, 0, x, 0.0, {det(101, target)});
+  c.step(in);
+  in.frame = frame(1, 1, x, 0.0, {det(101, target)});
+  const DecisionOutput o1 = c.step(in);
+  ASSERT_TRUE(o1.allocated);
+  EXPECT_EQ(o1.claim.target_id, 101) << describe(o1.claim);
+  EXPECT_GE(o1.claim.slot, 0);
+  // Its slot is on the ring around the (still) target.
+  EXPECT_NEAR((o1.claim.slot_position - target).norm(), p.allocation.r_enc, 1e-6);
+
+  // Heading aligned with the slot: it flies there at speed.
+  const Vec2 slot = o1.claim.slot_position;
+  const Vec2 to_slot = slot - x;
+  const double h = std::atan2(to_slot.y(), to_slot.x());
+  in.frame = frame(1, 2, x, h, {det(101, target)});
+  const DecisionOutput o2 = c.step(in);
+  EXPECT_EQ(o2.claim.target_id, 101);
+  EXPECT_EQ(o2.claim.slot_position, slot);
+  EXPECT_GT(o2.command.v, 0.0);
+  EXPECT_LE(o2.command.v, p.uav.v_max + 1e-12);
+  Vec2 nx = x;
+  double nh = h;
+  advance(nx, nh, o2.command, p.time.dt);
+  EXPECT_LT((slot - nx).norm(), to_slot.norm()) << "one tick of its command must bring it closer to its slot";
+  // Pointing at it: it does not need to turn much.
+  EXPECT_LT(std::abs(o2.command.omega), 0.1);
+
+  // Closed loop: flown with its own commands for 10 s it reaches the slot.
+  Vec2 px = nx;
+  double ph = nh;
+  for (int64_t k = 3; k < 103; ++k) {
+    in.frame = frame(1, k, px, ph, {det(101, target)});
+    const DecisionOutput o = c.step(in);
+    advance(px, ph, o.command, p.time.dt);
+  }
+  EXPECT_LT((px - slot).norm(), 5.0) << "at (" << px.x() << ", " << px.y() << "), slot (" << slot.x() << ", "
+                                     << slot.y() << ")";
+}
+
+// ---------------------------------------------------------------------------
+// No target known to anyone: the search ring.
+
+TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
+  const Params p = params(3, 1);
+  AgentCore c(2, p);
+  const Vec2 centre(p.arena.width / 2, p.arena.height / 2);
+  Vec2 x = centre + Vec2(5, 0);
+  double h = 0.0;
+  DecisionInput in;
+  in.live_ids = live(3, 1);
+  double v_last = 0;
+  for (int64_t k = 0; k < 200; ++k) {
+    in.frame = frame(2, k, x, h);
+    const DecisionOutput o = c.step(in);
+    EXPECT_EQ(o.claim.target_id, -1);
+    EXPECT_TRUE(c.picture().empty());
+    EXPECT_GT(o.terms.attraction.norm(), 0.0) << "tick " << k << ": no goal";
+    EXPECT_GE(o.command.v, 0.0);
+    v_last = o.command.v;
+    advance(x, h, o.command, p.time.dt);
+  }
+  // Starting almost opposite its goal it turns at v_turn_min first (about
+  // 4 s), then flies; after 20 s it is on the ring of search_radius.
+  EXPECT_GT(v_last, p.control.v_turn_min);
+  EXPECT_NEAR((x - centre).norm(), p.allocation.search_radius, 10.0)
+      << "at (" << x.x() << ", " << x.y() << ")";
+}
+
+// ---------------------------------------------------------------------------
+// Greedy: the "traditional" method, nearest target, no capacity.
+
+TEST(DecisionGreedy, AllPursuersNearestToOneTargetClaimIt) {
+  for (int n : {3, 6}) {
+    SCOPED_TRACE(std::to_string(n) + " pursuers");
+    std::vector<Vec2> starts;
+    for (int i = 0; i < n; ++i) starts.push_back(Vec2(50 + 6.0 * i, 50 + 4.0 * (i % 2)));
+    MiniSwarm s(params(n, 2, Method::Greedy), starts, {{101, Vec2(70, 75)}, {102, Vec2(160, 160)}});
+    for (int k = 0; k < 3; ++k) {
+      s.step();
+      if (k == 0) continue;
+      for (int id : s.ids) EXPECT_EQ(s.out[id].claim.target_id, 101) << describe(s.out[id].claim);
+    }
+  }
+}
+
+// Contrast: hungarian gives each target its k = 3 pursuers.
+TEST(DecisionGreedy, HungarianOnTheSameSceneRespectsCapacity) {
+  std::vector<Vec2> starts;
+  for (int i = 0; i < 6; ++i) starts.push_back(Vec2(50 + 6.0 * i, 50 + 4.0 * (i % 2)));
+  MiniSwarm s(params(6, 2, Method::Hungarian), starts, {{101, Vec2(70, 75)}, {102, Vec2(160, 160)}});
+  s.step();
+  s.step();
+  std::map<int, int> per_target;
+  for (int id : s.ids) ++per_target[s.out[id].claim.target_id];
+  EXPECT_EQ(per_target[101], 3);
+  EXPECT_EQ(per_target[102], 3);
+}
+
+// ---------------------------------------------------------------------------
+// Outputs are finite and within the UAV's limits whatever the frames.
+
+void expect_sane(const DecisionOutput& o, const Params& p, const std::string& what) {
+  const Command& c = o.command;
+  ASSERT_TRUE(std::isfinite(c.v) && std::isfinite(c.omega)) << what << ": v " << c.v << " omega " << c.omega;
+  EXPECT_GE(c.v, 0.0) << what;
+  EXPECT_LE(c.v, p.uav.v_max + 1e-9) << what;
+  EXPECT_LE(std::abs(c.omega), c.v / p.uav.r_min + 1e-9) << what << ": v " << c.v << " omega " << c.omega;
+  EXPECT_TRUE(finite(o.terms.total)) << what;
+  EXPECT_TRUE(std::isfinite(o.terms.speed_cap)) << what;
+  EXPECT_TRUE(finite(o.claim.slot_position)) << what;
+  EXPECT_TRUE(std::isfinite(o.claim.cost)) << what;
+  for (const auto& a : o.allocation.assignments) {
+    EXPECT_TRUE(finite(a.slot_position)) << what;
+    EXPECT_TRUE(std::isfinite(a.cost)) << what;
+  }
+}
+
+struct FuzzCase {
+  Method method;
+  bool smoothing;
+  const char* name;
+};
+void PrintTo(const FuzzCase& c, std::ostream* os) { *os << c.name; }
+
+class DecisionFuzz : public ::testing::TestWithParam<FuzzCase> {};
+
+TEST_P(DecisionFuzz, RandomFramesGiveSaneCommands) {
+  Params p = params(6, 3, GetParam().method);
+  p.control.smoothing = GetParam().smoothing;
+  Rng rng(20240611);
+  const auto rpos = [&](double margin) {
+    return Vec2(rng.uniform(-margin, p.arena.width + margin), rng.uniform(-margin, p.arena.height + margin));
+  };
+  const auto rvel = [&](double vmax) { return Vec2(rng.uniform(-vmax, vmax), rng.uniform(-vmax, vmax)); };
+  AgentCore core(1, p);
+  for (int64_t k = 0; k < 400; ++k) {
+    DecisionInput in;
+    in.live_ids = live(6, 3);
+    SensorFrame& f = in.frame;
+    f.uav_id = 1;
+    f.tick = k;
+    f.position = rpos(5.0);  // sometimes a little outside the arena (noise)
+    f.heading = rng.uniform(-kPi, kPi);
+    f.speed = rng.uniform(0, p.uav.v_max);
+    const int nt = static_cast<int>(rng.uniform() * 4);
+    for (int j = 0; j < nt; ++j) f.targets.push_back(det(101 + j, f.position + rvel(40), rvel(6)));
+    const int nu = static_cast<int>(rng.uniform() * 6);
+    for (int i = 0; i < nu; ++i) f.uavs.push_back(det(2 + i, f.position + rvel(30), rvel(10)));
+    const int no = static_cast<int>(rng.uniform() * 5);
+    for (int i = 0; i < no; ++i) {
+      ObstacleDetection od;
+      od.obstacle_id = i;
+      od.radius = rng.uniform() < 0.5 ? 10.0 : 5.0;
+      od.position = f.position + rvel(25);
+      od.dynamic = od.radius < 6;
+      od.velocity = od.dynamic ? rvel(2) : Vec2(0, 0);
+      f.obstacles.push_back(od);
+    }
+    const int np = static_cast<int>(rng.uniform() * 6);  // peers 2..6
+    for (int i = 0; i < np; ++i) {
+      Perception pe;
+      pe.uav_id = 2 + i;
+      pe.tick = k - 1;
+      pe.position = rpos(0);
+      pe.heading = rng.uniform(-kPi, kPi);
+      const int m = static_cast<int>(rng.uniform() * 4);
+      for (int j = 0; j < m; ++j)
+        pe.targets.push_back(TargetObservation{101 + j, k - 1 - static_cast<int64_t>(rng.uniform() * 3),
+                                               rpos(0), rvel(6)});
+      in.peer_perceptions.push_back(pe);
+      Claim cl;
+      cl.uav_id = pe.uav_id;
+      cl.tick = k - 1;
+      cl.target_id = rng.uniform() < 0.3 ? -1 : 101 + static_cast<int>(rng.uniform() * 3);
+      in.peer_claims.push_back(cl);
+    }
+    const DecisionOutput o = core.step(in);
+    expect_sane(o, p, std::string(GetParam().name) + " tick " + std::to_string(k));
+    if (HasFatalFailure()) return;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, DecisionFuzz,
+                         ::testing::Values(FuzzCase{Method::Hungarian, false, "hungarian"},
+                                           FuzzCase{Method::Greedy, false, "greedy"},
+                                           FuzzCase{Method::Hungarian, true, "hungarian_smoothing"}),
+                         [](const ::testing::TestParamInfo<FuzzCase>& i) { return i.param.name; });
+
+// Degenerate frames a real run can produce: a neighbour or a target exactly
+// on top of the UAV, the UAV inside an obstacle, on a wall, outside the arena.
+TEST(DecisionDegenerate, CoincidentPositionsStayFinite) {
+  const Params p = params(3, 1);
+  const Vec2 x(100, 100);
+  std::vector<SensorFrame> frames;
+  frames.push_back(frame(1, 0, x, 0.0, {det(101, x)}, {det(2, x)}));
+  {
+    SensorFrame f = frame(1, 1, x, 0.0, {det(101, x + Vec2(20, 0))}, {det(2, x)});
+    ObstacleDetection od;
+    od.position = x;
+    od.radius = 10;
+    f.obstacles.push_back(od);
+    frames.push_back(f);
+  }
+  frames.push_back(frame(1, 2, Vec2(0, 0), kPi, {det(101, Vec2(0, 0))}));
+  frames.push_back(frame(1, 3, Vec2(-3, 205), -kPi / 2, {det(101, Vec2(210, -5))}));
+  frames.push_back(frame(1, 4, x, 0.0, {det(101, x + Vec2(1e-9, 0))}, {det(2, x + Vec2(0, 1e-9))}));
+  AgentCore c(1, p);
+  for (const SensorFrame& f : frames) {
+    DecisionInput in;
+    in.frame = f;
+    in.live_ids = live(3, 1);
+    expect_sane(c.step(in), p, "degenerate frame tick " + std::to_string(f.tick));
+  }
+}
+
+}  // namespace
+}  // namespace roundup::agent

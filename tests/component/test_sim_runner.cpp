@@ -1,0 +1,136 @@
+// Component test of the one-process runner (run_in_process): the world,
+// agent and target cores on the in-memory lockstep bus, no DDS. The shipped
+// smoke scenario succeeds, a run is reproducible, and the output folder has
+// what a user opens after a run.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "roundup/common/scenario.hpp"
+#include "sim_runner.hpp"
+
+#ifndef ROUNDUP_SCENARIO_DIR
+#error "ROUNDUP_SCENARIO_DIR must be defined (tests/component/component.cmake)"
+#endif
+
+namespace roundup::launch {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string scenario(const std::string& name) { return std::string(ROUNDUP_SCENARIO_DIR) + "/" + name; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A fresh folder of this test under the system temp dir, removed at the end.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("roundup-component-" + std::string(info->name()) + "-" + tag + "-" + std::to_string(getpid()));
+    fs::remove_all(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    if (!::testing::Test::HasFailure()) fs::remove_all(path_, ec);  // kept for a look when a test failed
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+nlohmann::json without_wall_clock(nlohmann::json j) {
+  j.erase("wall_time_s");
+  return j;
+}
+
+TEST(SimRunner, SmokeSucceedsAndWritesTheOutputs) {
+  const Params p = load_scenario(scenario("smoke.yaml"));
+  ASSERT_EQ(p.uav.count, 3);
+  ASSERT_EQ(p.target.count, 1);
+  TempDir out("out");
+  const SimResult r = run_in_process(p, out.path().string());
+  EXPECT_TRUE(r.success) << r.summary_json;
+  EXPECT_GT(r.time_to_roundup, 0.0);
+  EXPECT_LE(r.time_to_roundup, p.time.t_max);
+  EXPECT_GT(r.ticks, 0);
+
+  const auto j = nlohmann::json::parse(r.summary_json);
+  EXPECT_TRUE(j.at("success").get<bool>());
+  EXPECT_EQ(j.at("collisions").at("total").get<int>(), 0) << j.at("collisions").dump();
+  EXPECT_EQ(j.at("clock").get<std::string>(), "lockstep");
+  EXPECT_EQ(j.at("method").get<std::string>(), "hungarian");
+  EXPECT_DOUBLE_EQ(j.at("claim_agreement").at("rate").get<double>(), 1.0) << j.at("claim_agreement").dump();
+  ASSERT_TRUE(j.at("capture_time").contains("101")) << j.at("capture_time").dump();
+
+  for (const char* f : {"summary.json", "trajectories.csv", "obstacles.csv", "events.ndjson", "trajectories.svg"}) {
+    const fs::path fp = out.path() / f;
+    ASSERT_TRUE(fs::exists(fp)) << fp << " missing";
+    EXPECT_GT(fs::file_size(fp), 0u) << fp << " is empty";
+  }
+  // summary.json on disk is the summary the call returned.
+  EXPECT_EQ(nlohmann::json::parse(slurp(out.path() / "summary.json")), j);
+
+  // trajectories.csv: its header, a row per body per tick.
+  std::ifstream csv(out.path() / "trajectories.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "tick,time,id,role,x,y,heading,v,assigned_target");
+  long rows = 0;
+  for (std::string line; std::getline(csv, line);) rows += line.empty() ? 0 : 1;
+  EXPECT_GE(rows, r.ticks * 4) << "3 mission UAVs + 1 target per tick";
+
+  // The capture and the end of the mission are in the event log.
+  const std::string events = slurp(out.path() / "events.ndjson");
+  EXPECT_NE(events.find("\"capture\""), std::string::npos) << events;
+  EXPECT_NE(events.find("\"mission_end\""), std::string::npos) << events;
+}
+
+TEST(SimRunner, TwoRunsAreIdentical) {
+  const Params p = load_scenario(scenario("smoke.yaml"));
+  TempDir a("a"), b("b");
+  const SimResult ra = run_in_process(p, a.path().string());
+  const SimResult rb = run_in_process(p, b.path().string());
+  EXPECT_EQ(ra.success, rb.success);
+  EXPECT_EQ(ra.ticks, rb.ticks);
+  EXPECT_EQ(ra.time_to_roundup, rb.time_to_roundup);
+  const auto ja = without_wall_clock(nlohmann::json::parse(ra.summary_json));
+  const auto jb = without_wall_clock(nlohmann::json::parse(rb.summary_json));
+  EXPECT_EQ(ja, jb) << "first:\n" << ja.dump(1) << "\nsecond:\n" << jb.dump(1);
+  for (const char* f : {"trajectories.csv", "obstacles.csv", "events.ndjson", "trajectories.svg"})
+    EXPECT_TRUE(slurp(a.path() / f) == slurp(b.path() / f)) << f << " differs between two identical runs";
+}
+
+// No output folder: nothing written, the summary still returned.
+TEST(SimRunner, EmptyOutDirWritesNothing) {
+  const Params p = load_scenario(scenario("smoke.yaml"));
+  const SimResult r = run_in_process(p, "");
+  EXPECT_TRUE(r.success);
+  EXPECT_FALSE(r.summary_json.empty());
+}
+
+// Another seed is another run (the seed reaches the world).
+TEST(SimRunner, SeedChangesTheRun) {
+  Params p = load_scenario(scenario("smoke.yaml"));
+  const SimResult r1 = run_in_process(p, "");
+  p.seed = 2;
+  const SimResult r2 = run_in_process(p, "");
+  EXPECT_NE(without_wall_clock(nlohmann::json::parse(r1.summary_json)),
+            without_wall_clock(nlohmann::json::parse(r2.summary_json)));
+}
+
+}  // namespace
+}  // namespace roundup::launch

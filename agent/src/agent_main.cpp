@@ -1,9 +1,7 @@
 // roundup-agent: one mission UAV. All logic is in roundup_agent_node.
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "roundup/agent/agent_node.hpp"
-#include "roundup/common/logging.hpp"
 #include "roundup/common/process.hpp"
 
 int main(int argc, char** argv) {
@@ -20,14 +18,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : roundup::kExitBadInput;
   }
-  roundup::setup_logging("agent " + std::to_string(opt.id), level);
-  roundup::block_stop_signals();  // before any DDS thread exists
-  std::unique_ptr<roundup::agent::AgentApp> agent;
-  try {
-    agent = std::make_unique<roundup::agent::AgentApp>(opt);
-  } catch (const std::exception& e) {
-    spdlog::error("cannot start: {}", e.what());
-    return roundup::kExitInternal;
-  }
-  return roundup::run_process([&] { return agent->run(); }, [&] { agent->stop(); });
+  return roundup::run_app<roundup::agent::AgentApp>(
+      "agent " + std::to_string(opt.id), level, [&] { return std::make_unique<roundup::agent::AgentApp>(opt); });
 }

@@ -1,9 +1,7 @@
 // roundup-target: one target UAV. All logic is in roundup_target_node.
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "roundup/target/target_node.hpp"
-#include "roundup/common/logging.hpp"
 #include "roundup/common/process.hpp"
 
 int main(int argc, char** argv) {
@@ -20,14 +18,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : roundup::kExitBadInput;
   }
-  roundup::setup_logging("target " + std::to_string(opt.id), level);
-  roundup::block_stop_signals();  // before any DDS thread exists
-  std::unique_ptr<roundup::target::TargetApp> target;
-  try {
-    target = std::make_unique<roundup::target::TargetApp>(opt);
-  } catch (const std::exception& e) {
-    spdlog::error("cannot start: {}", e.what());
-    return roundup::kExitInternal;
-  }
-  return roundup::run_process([&] { return target->run(); }, [&] { target->stop(); });
+  return roundup::run_app<roundup::target::TargetApp>(
+      "target " + std::to_string(opt.id), level, [&] { return std::make_unique<roundup::target::TargetApp>(opt); });
 }

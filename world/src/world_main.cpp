@@ -1,9 +1,7 @@
 // roundup-world: the world simulator of one run. All logic is in
 // roundup_world_node.
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
-#include "roundup/common/logging.hpp"
 #include "roundup/common/process.hpp"
 #include "roundup/world/world_node.hpp"
 
@@ -23,14 +21,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : roundup::kExitBadInput;
   }
-  roundup::setup_logging("world", level);
-  roundup::block_stop_signals();  // before any DDS thread exists
-  std::unique_ptr<roundup::world::WorldApp> world;
-  try {
-    world = std::make_unique<roundup::world::WorldApp>(opt);
-  } catch (const std::exception& e) {
-    spdlog::error("cannot start: {}", e.what());
-    return roundup::kExitInternal;
-  }
-  return roundup::run_process([&] { return world->run(); }, [&] { world->stop(); });
+  return roundup::run_app<roundup::world::WorldApp>(
+      "world", level, [&] { return std::make_unique<roundup::world::WorldApp>(opt); });
 }

@@ -4,7 +4,14 @@
 // code (STYLE.md "Shape of a process").
 #pragma once
 
+#include <exception>
 #include <functional>
+#include <memory>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "roundup/common/logging.hpp"
 
 namespace roundup {
 
@@ -28,5 +35,24 @@ void block_stop_signals();
 /// waits for them and calls `stop`. Exceptions from `run` are logged and
 /// give kExitInternal (std::invalid_argument: kExitBadInput).
 int run_process(const std::function<int()>& run, const std::function<void()>& stop);
+
+/// The tail every process main shares: block the stop signals, set up the
+/// log ("agent 3", level), build the application (its constructor creates
+/// the DDS entities; a failure is logged and gives kExitInternal), then run
+/// it with run_process. App has int run() and void stop().
+template <class App>
+int run_app(const std::string& log_name, const std::string& level,
+            const std::function<std::unique_ptr<App>()>& make) {
+  block_stop_signals();  // before any DDS thread exists
+  setup_logging(log_name, level);
+  std::unique_ptr<App> app;
+  try {
+    app = make();
+  } catch (const std::exception& e) {
+    spdlog::error("cannot start: {}", e.what());
+    return kExitInternal;
+  }
+  return run_process([&] { return app->run(); }, [&] { app->stop(); });
+}
 
 }  // namespace roundup

@@ -271,8 +271,13 @@ namespace {
 // Smallest clearance (m, beyond the bodies' radii) along a constant
 // (v, omega) roll-out over the horizon, the sensed moving things continuing
 // at their sensed velocities.
+// `turn_time`: the turn is held this long, then the UAV flies straight (a
+// constant turn of 1.5 s at full speed is most of a loop of radius R_min and
+// comes back to where it started, so a UAV boxed in by a moving obstacle saw
+// no way out and stayed until it was hit; ours).
 double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
-                         const UavParams& up, const ArenaParams& arena) {
+                         const UavParams& up, const ArenaParams& arena,
+                         double turn_time = INFINITY) {
   const double dt = 0.1;
   const int steps = std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / dt)));
   Vec2 x = in.position;
@@ -280,7 +285,7 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
   double worst = INFINITY;
   for (int s = 1; s <= steps; ++s) {
     const double t = s * dt;
-    th += omega * dt;
+    if (t <= turn_time + 1e-9) th += omega * dt;
     x += v * dt * Vec2(std::cos(th), std::sin(th));
     // The world keeps every UAV inside the arena: one pressing into a wall
     // slides along it, and the roll-out must predict that slide.
@@ -305,6 +310,67 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
   return worst;
 }
 
+// One-step reciprocal rule (ours; the paper has no such rule). The world
+// applies every command of a tick at once, and every UAV (targets too) runs
+// this same filter, each predicting the others from their sensed velocity of
+// the previous tick: two UAVs that both see the other standing still may both
+// start towards each other in the same tick (this is how the pinned-at-a-wall
+// pairs of the baseline collided). A unicycle can always stop at once
+// (v = 0 is allowed), so we add a rule that holds whatever the other does as
+// long as it follows the same rule: once the gap to a sensed UAV / target is
+// below `keep`, the position after one tick must not be closer to its
+// CURRENT sensed position than the UAV is now. Both obeying it, a pair can
+// only lose the second-order s^2 / r of two tangential steps of length s.
+// Static obstacles get the same rule with keep = safety_margin (they do not
+// move, so standing still always obeys it), so a UAV already inside the
+// margin never closes in further. Returns the worst slack, m (>= 0: the
+// command obeys the rule).
+double step_slack(const ControlInput& in, double v, const ControlParams& cp, const UavParams& up,
+                  const ArenaParams& arena) {
+  const double dt = in.step_dt;
+  const Vec2 step = v * dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  // The own position is known to ~1 m only, so near a wall we cannot tell
+  // whether the world will clamp the step (a slide along the wall) or not:
+  // the rule must hold for both. `slide` drops the step's component into
+  // every wall closer than kWallSlop.
+  constexpr double kWallSlop = 3.0;  // m, 3 sigma of the own-position error
+  Vec2 slide = step;
+  if ((in.position.x() < kWallSlop && slide.x() < 0) ||
+      (in.position.x() > arena.width - kWallSlop && slide.x() > 0))
+    slide.x() = 0;
+  if ((in.position.y() < kWallSlop && slide.y() < 0) ||
+      (in.position.y() > arena.height - kWallSlop && slide.y() > 0))
+    slide.y() = 0;
+  const Vec2 xs[2] = {in.position + step, in.position + slide};
+  // keep: the safety margin plus one full-speed step (tried: two steps kept
+  // pursuers too far apart, 106/144 vs 109/144 succeeded).
+  const double keep = cp.safety_margin + up.v_max * dt;
+  double worst = INFINITY;
+  auto neighbour = [&](const NeighbourView& n) {
+    const double gap0 = (in.position - n.position).norm() - 2.0 * up.radius;
+    if (gap0 >= keep + up.v_max * dt) return;
+    for (const Vec2& x : xs) {
+      const double gap1 = (x - n.position).norm() - 2.0 * up.radius;
+      worst = std::min(worst, gap1 - std::min(gap0, keep));
+    }
+  };
+  for (const auto& n : in.uavs) neighbour(n);
+  for (const auto& n : in.targets) neighbour(n);
+  for (const auto& o : in.obstacles) {
+    // Static obstacles only: against a moving one, standing still may break
+    // the rule, and the roll-out handles those (tried: the rule on dynamic
+    // obstacles too gave more obstacle hits, 10 runs vs 7 of 144).
+    if (o.velocity.squaredNorm() > 0) continue;
+    const double gap0 = (in.position - o.position).norm() - o.radius - up.radius;
+    if (gap0 >= cp.safety_margin + up.v_max * dt) continue;
+    for (const Vec2& x : xs) {
+      const double gap1 = (x - o.position).norm() - o.radius - up.radius;
+      worst = std::min(worst, gap1 - std::min(gap0, cp.safety_margin));
+    }
+  }
+  return worst;
+}
+
 }  // namespace
 
 UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd, const Vec2& desired,
@@ -312,20 +378,42 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
                               bool* changed) {
   if (changed) *changed = false;
   if (cp.safety_horizon <= 0.0) return cmd;
-  if (rollout_clearance(in, cmd.v, cmd.omega, cp, up, arena) >= cp.safety_margin) return cmd;
+  // The one-step rule (step_slack) is a hard constraint on every command,
+  // the nominal one included; the roll-out margin ranks the others.
+  constexpr double kSlackTol = -1e-9;
+  if (step_slack(in, cmd.v, cp, up, arena) >= kSlackTol &&
+      rollout_clearance(in, cmd.v, cmd.omega, cp, up, arena) >= cp.safety_margin)
+    return cmd;
   // Two tiers: commands that keep the full margin; if there is none (the
   // UAV is already inside it), commands that keep a quarter of it, so that
   // it can creep out along the obstacle instead of freezing at v = 0, where a
   // unicycle cannot turn; if there is none again, the one with the largest
   // clearance.
-  UnicycleCommand best = cmd, relaxed = cmd, safest = cmd;
+  UnicycleCommand best = cmd, relaxed = cmd, safest = cmd, least_bad = {0.0, 0.0};
   double best_cost = INFINITY, relaxed_cost = INFINITY, safest_clear = -INFINITY;
+  double least_bad_slack = -INFINITY;
   for (int iv = 0; iv <= 4; ++iv) {
     const double v = up.v_max * iv / 4.0;
     const double w_max = up.r_min > 0 ? v / up.r_min : 0.0;
+    // The one-step rule depends on v only (the world moves along the
+    // pre-step heading). Commands that break it are not candidates; if all
+    // do, the one that breaks it least is used.
+    const double slack = step_slack(in, v, cp, up, arena);
+    if (slack < kSlackTol) {
+      if (slack > least_bad_slack) {
+        least_bad_slack = slack;
+        least_bad = {v, 0.0};
+      }
+      continue;
+    }
     for (int iw = -4; iw <= 4; ++iw) {
       const double w = w_max * iw / 4.0;
-      const double clear = rollout_clearance(in, v, w, cp, up, arena);
+      // The command of this tick is (v, w) whatever follows; it is rated by
+      // its best continuation (turning all along, or turning 0.5 s / 1 s
+      // then straight), since the UAV re-plans every tick.
+      double clear = rollout_clearance(in, v, w, cp, up, arena);
+      if (iw != 0 && v > 0.0)
+        for (double tt : {0.5, 1.0}) clear = std::max(clear, rollout_clearance(in, v, w, cp, up, arena, tt));
       // Closest to what the law wanted: the velocity after a quarter of the
       // horizon against the desired one.
       const double th = in.heading + w * cp.safety_horizon * 0.25;
@@ -349,7 +437,8 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   }
   if (changed) *changed = true;
   if (std::isfinite(best_cost)) return best;
-  return std::isfinite(relaxed_cost) ? relaxed : safest;
+  if (std::isfinite(relaxed_cost)) return relaxed;
+  return std::isfinite(safest_clear) ? safest : least_bad;
 }
 
 UnicycleCommand compute_command(const ControlInput& in, const ControlParams& cp,

@@ -46,6 +46,9 @@ struct ControlInput {
   std::vector<NeighbourView> uavs;     ///< sensed mission UAVs (not itself)
   std::vector<NeighbourView> targets;  ///< sensed target UAVs (kept clear of)
   std::vector<ObstacleView> obstacles; ///< sensed obstacles
+  /// s, one control tick: the safety layer's one-step (reciprocal) rule
+  /// checks where a command puts the UAV after this long (ours).
+  double step_dt = 0.1;
 };
 
 /// Each term separately, for tests and for the explain output.

@@ -115,7 +115,11 @@ struct ControlParams {
   double brake_margin = 1.0; ///< m, clearance kept beyond the bodies' radii
   double k_heading = 3.0;    ///< 1/s, heading-error gain for omega
   double v_turn_min = 2.0;   ///< m/s, speed kept while turning so omega is possible
-  double hover_below = 2.0;  ///< m/s, a smaller request pointing behind the UAV makes it hover
+  /// m/s, a smaller request pointing behind the UAV makes it hover. 0.5
+  /// (was 2): with the safety layer's one-step rule, a UAV that hovers cannot
+  /// turn and was boxed in by a closing obstacle more often; 0.5 gave 114/144
+  /// and 3 runs with a collision vs 107/144 and 4 with 2 (ours).
+  double hover_below = 0.5;
   bool smoothing = false;    ///< Bezier smoothing of the reference heading (online)
   /// Safety layer (ours, after the paper's law): the command is rolled out
   /// this far ahead against the sensed obstacles, walls and UAVs (constant

@@ -592,5 +592,31 @@ TEST(SafetyFilter, OffWhenTheHorizonIsZero) {
   EXPECT_EQ(c.v, 10.0);
 }
 
+TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
+  // Two UAVs 3.5 m apart nose to nose, both sensed standing still: each
+  // could start towards the other in the same tick. The one-step rule: with
+  // a gap (beyond the radii) below margin + one full-speed step, here
+  // 3.5 - 2 = 1.5 m < 2 + 10 * 0.1 = 3 m, the position after one tick may not
+  // be closer to the other's current position than now.
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.heading = 0.0;
+  in.step_dt = 0.1;
+  const Vec2 other(103.5, 100);
+  in.uavs = {NeighbourView{2, other, Vec2(0, 0)}};
+  const UnicycleCommand c = safety_filter(in, {10.0, 0.0}, Vec2(10, 0), cp, up, arena);
+  // the world moves along the pre-step heading
+  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  EXPECT_GE((next - other).norm(), (in.position - other).norm() - 1e-9);
+  EXPECT_LE(std::abs(c.omega), c.v / up.r_min + 1e-12);
+  // facing away, it may leave at full speed
+  in.heading = kPi;
+  const UnicycleCommand away = safety_filter(in, {10.0, 0.0}, Vec2(-10, 0), cp, up, arena);
+  EXPECT_GT(away.v, 0.0);
+}
+
 }  // namespace
 }  // namespace roundup::agent

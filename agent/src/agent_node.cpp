@@ -64,48 +64,27 @@ int AgentApp::run() {
   auto* perception_w = node.writer(TopicKind::Perception);
   auto* claim_w = node.writer(TopicKind::Claim);
 
-  const auto t_start = steady::now();
-  auto info = dds::wait_for_scenario(node, scenario_r, opt_.startup_timeout, stop_);
-  if (!info) {
-    if (stop_) return kExitSuccess;
-    spdlog::error("no scenario on domain {} within {:.0f} s: is roundup-world running on this domain?",
-                  opt_.domain, opt_.startup_timeout);
-    return kExitPeerLost;
-  }
-  const Params& p = info->params;
-  const auto in_roster = std::find_if(info->roster.begin(), info->roster.end(), [&](const RosterEntry& e) {
-    return e.uav_id == opt_.id && e.role == Role::Mission;
-  });
-  if (in_roster == info->roster.end()) {
-    spdlog::error("uav {} is not a mission UAV of scenario '{}' (it has mission UAVs 1..{})", opt_.id,
-                  p.name, p.uav.count);
-    return kExitBadInput;
-  }
-  const int n_mission = p.uav.count;
-  spdlog::info("scenario '{}' (seed {}, {} clock, method {}): uav {} of {} mission UAVs", p.name, p.seed,
-               to_string(p.clock), to_string(p.method), opt_.id, n_mission);
-
-  // Discovery: every mission UAV's perception/claim (own included), the
-  // world's sensor and clock writers, and the world's command reader.
-  const auto discovered = [&] {
-    return dds::matched(perception_r) >= n_mission && dds::matched(claim_r) >= n_mission &&
-           dds::matched(perception_w) >= n_mission && dds::matched(claim_w) >= n_mission &&
-           dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 && dds::matched(command_w) >= 1;
+  dds::JoinSpec spec;
+  spec.uav_id = opt_.id;
+  spec.role = Role::Mission;
+  spec.domain = opt_.domain;
+  spec.timeout_s = opt_.startup_timeout;
+  // Every mission UAV's perception/claim (its own included), the world's
+  // sensor and clock writers, and the world's command reader.
+  spec.discovered = [&](const dds::ScenarioInfo& s) {
+    const int n = s.params.uav.count;
+    return dds::matched(perception_r) >= n && dds::matched(claim_r) >= n && dds::matched(perception_w) >= n &&
+           dds::matched(claim_w) >= n && dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 &&
+           dds::matched(command_w) >= 1;
   };
-  const double left = opt_.startup_timeout - std::chrono::duration<double>(steady::now() - t_start).count();
-  if (!dds::wait_until(node, discovered, left, stop_)) {
-    if (stop_) return kExitSuccess;
-    spdlog::error("discovery incomplete after {:.0f} s: matched {} of {} peers' perception writers, "
-                  "world sensor writer {}, clock {}",
-                  opt_.startup_timeout, dds::matched(perception_r), n_mission, dds::matched(sensor_r),
-                  dds::matched(clock_r));
-    return kExitPeerLost;
-  }
-  spdlog::info("discovered every peer in {:.3f} s", std::chrono::duration<double>(steady::now() - t_start).count());
-  {
-    msg::Command hello = dds::to_msg(Command{opt_.id, -1, 0.0, 0.0});
-    command_w->write(&hello);
-  }
+  spec.missing = [&](const dds::ScenarioInfo& s) {
+    return fmt::format("matched {} of {} mission UAVs' perception writers, world sensor writer {}, clock {}",
+                       dds::matched(perception_r), s.params.uav.count, dds::matched(sensor_r),
+                       dds::matched(clock_r));
+  };
+  const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
+  if (!joined.info) return joined.exit_code;
+  const Params& p = joined.info->params;
 
   AgentCore core(opt_.id, p);
   std::map<int64_t, std::vector<int>> clocks;  // tick -> live ids

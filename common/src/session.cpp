@@ -1,8 +1,13 @@
 #include "roundup/common/session.hpp"
 
+#include <algorithm>
 #include <chrono>
 
+#include <spdlog/spdlog.h>
+
 #include "roundup.h"
+#include "roundup/common/dds_convert.hpp"
+#include "roundup/common/process.hpp"
 #include "roundup/common/scenario.hpp"
 
 namespace roundup::dds {
@@ -58,6 +63,49 @@ std::optional<ScenarioInfo> wait_for_scenario(Node& node, fdds::DataReader* read
   info.params = parse_scenario(info.yaml, "roundup/scenario");
   info.roster = make_roster(info.params);
   return info;
+}
+
+Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* command_w, const JoinSpec& spec,
+                const std::atomic<bool>& stop) {
+  using steady = std::chrono::steady_clock;
+  const auto t_start = steady::now();
+  Joined out;
+  auto info = wait_for_scenario(node, scenario_r, spec.timeout_s, stop);
+  if (!info) {
+    out.exit_code = stop ? kExitSuccess : kExitPeerLost;
+    if (!stop)
+      spdlog::error("no scenario on domain {} within {:.0f} s: is roundup-world running on this domain?",
+                    spec.domain, spec.timeout_s);
+    return out;
+  }
+  const Params& p = info->params;
+  const bool in_roster = std::any_of(info->roster.begin(), info->roster.end(), [&](const RosterEntry& e) {
+    return e.uav_id == spec.uav_id && e.role == spec.role;
+  });
+  if (!in_roster) {
+    if (spec.role == Role::Mission)
+      spdlog::error("uav {} is not a mission UAV of scenario '{}' (it has mission UAVs {}..{})", spec.uav_id,
+                    p.name, mission_id(0), mission_id(p.uav.count - 1));
+    else
+      spdlog::error("uav {} is not a target of scenario '{}' (it has targets {}..{})", spec.uav_id, p.name,
+                    target_id(0), target_id(p.target.count - 1));
+    out.exit_code = kExitBadInput;
+    return out;
+  }
+  const double left = spec.timeout_s - std::chrono::duration<double>(steady::now() - t_start).count();
+  if (!wait_until(node, [&] { return spec.discovered(*info); }, left, stop)) {
+    out.exit_code = stop ? kExitSuccess : kExitPeerLost;
+    if (!stop)
+      spdlog::error("discovery incomplete after {:.0f} s: {}", spec.timeout_s, spec.missing(*info));
+    return out;
+  }
+  spdlog::info("scenario '{}' (seed {}, {} clock, method {}); every peer discovered in {:.3f} s", p.name,
+               p.seed, to_string(p.clock), to_string(p.method),
+               std::chrono::duration<double>(steady::now() - t_start).count());
+  msg::Command hello = to_msg(Command{spec.uav_id, -1, 0.0, 0.0});
+  command_w->write(&hello);
+  out.info = std::move(info);
+  return out;
 }
 
 }  // namespace roundup::dds

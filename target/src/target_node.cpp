@@ -36,37 +36,22 @@ int TargetApp::run() {
   auto* sensor_r = node.reader(TopicKind::Sensor, opt_.id);
   auto* command_w = node.writer(TopicKind::Command);
 
-  const auto t_start = steady::now();
-  auto info = dds::wait_for_scenario(node, scenario_r, opt_.startup_timeout, stop_);
-  if (!info) {
-    if (stop_) return kExitSuccess;
-    spdlog::error("no scenario on domain {} within {:.0f} s: is roundup-world running on this domain?",
-                  opt_.domain, opt_.startup_timeout);
-    return kExitPeerLost;
-  }
-  const Params& p = info->params;
-  const int index = opt_.id - kTargetIdBase - 1;
-  if (!is_target_id(opt_.id) || index >= p.target.count) {
-    spdlog::error("uav {} is not a target of scenario '{}' (it has targets {}..{})", opt_.id, p.name,
-                  target_id(0), target_id(p.target.count - 1));
-    return kExitBadInput;
-  }
-  spdlog::info("scenario '{}': target {} ({} escape)", p.name, opt_.id, to_string(p.target.escape));
-  const auto discovered = [&] {
+  dds::JoinSpec spec;
+  spec.uav_id = opt_.id;
+  spec.role = Role::Target;
+  spec.domain = opt_.domain;
+  spec.timeout_s = opt_.startup_timeout;
+  spec.discovered = [&](const dds::ScenarioInfo&) {
     return dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 && dds::matched(command_w) >= 1;
   };
-  const double left = opt_.startup_timeout - std::chrono::duration<double>(steady::now() - t_start).count();
-  if (!dds::wait_until(node, discovered, left, stop_)) {
-    if (stop_) return kExitSuccess;
-    spdlog::error("discovery incomplete after {:.0f} s: world sensor writer {}, clock {}, command reader {}",
-                  opt_.startup_timeout, dds::matched(sensor_r), dds::matched(clock_r),
-                  dds::matched(command_w));
-    return kExitPeerLost;
-  }
-  {
-    msg::Command hello = dds::to_msg(Command{opt_.id, -1, 0.0, 0.0});
-    command_w->write(&hello);
-  }
+  spec.missing = [&](const dds::ScenarioInfo&) {
+    return fmt::format("world sensor writer {}, clock {}, command reader {}", dds::matched(sensor_r),
+                       dds::matched(clock_r), dds::matched(command_w));
+  };
+  const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
+  if (!joined.info) return joined.exit_code;
+  const Params& p = joined.info->params;
+  const int index = opt_.id - kTargetIdBase - 1;
 
   std::vector<msg::Clock> clock_in;
   std::vector<msg::SensorFrame> sensor_in;

@@ -70,7 +70,7 @@ int WorldApp::run() {
     scenario_w->write(&sm);
   }
   const int n_uavs = static_cast<int>(info.roster.size());
-  spdlog::info("scenario '{}': {} mission UAVs, {} targets, {} static + {} dynamic obstacles, seed {}, "
+  spdlog::info("scenario '{}': mission UAVs {}, targets {}, obstacles {} static + {} dynamic, seed {}, "
                "{} clock, method {}; waiting for {} processes on domain {}",
                p.name, p.uav.count, p.target.count, p.obstacles.static_count, p.obstacles.dynamic_count,
                p.seed, to_string(p.clock), to_string(p.method), n_uavs, opt_.domain);

@@ -41,4 +41,28 @@ std::optional<ScenarioInfo> wait_for_scenario(Node& node, fdds::DataReader* read
 bool wait_until(Node& node, const std::function<bool()>& ready, double timeout_s,
                 const std::atomic<bool>& stop);
 
+/// What a UAV process needs to join a run, and the outcome of joining.
+struct JoinSpec {
+  int uav_id = 0;
+  Role role = Role::Mission;
+  int domain = 0;
+  double timeout_s = 30.0;  ///< for the scenario and the discovery together
+  /// true once every endpoint this process needs has matched
+  std::function<bool(const ScenarioInfo&)> discovered;
+  /// what is still missing, for the error message
+  std::function<std::string(const ScenarioInfo&)> missing;
+};
+
+struct Joined {
+  std::optional<ScenarioInfo> info;  ///< set when the process may start
+  int exit_code = 0;                 ///< otherwise: what run() returns (process.hpp)
+};
+
+/// Join a run as UAV `uav_id`: wait for the scenario, check the id is in its
+/// roster with `role`, wait until `discovered`, then say hello (a command
+/// with tick -1) so that the world can start. Each failure is logged for a
+/// person (no world on the domain, id not in the roster, a peer missing).
+Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* command_w, const JoinSpec& spec,
+                const std::atomic<bool>& stop);
+
 }  // namespace roundup::dds

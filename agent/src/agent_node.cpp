@@ -18,17 +18,8 @@ namespace roundup::agent {
 using dds::TopicKind;
 using steady = std::chrono::steady_clock;
 
-AgentApp::AgentApp(const AgentOptions& opt) : opt_(opt) {
-  dds::NodeOptions no;
-  no.domain = opt.domain;
-  no.name = dds::participant_name("agent", opt.id);
-  node_ = std::make_unique<dds::Node>(no);
-}
-
-void AgentApp::stop() {
-  stop_.store(true);
-  node_->wake();
-}
+AgentApp::AgentApp(const AgentOptions& opt)
+    : NodeApp(opt.domain, dds::participant_name("agent", opt.id)), opt_(opt) {}
 
 namespace {
 

@@ -17,17 +17,8 @@ namespace roundup::target {
 using dds::TopicKind;
 using steady = std::chrono::steady_clock;
 
-TargetApp::TargetApp(const TargetOptions& opt) : opt_(opt) {
-  dds::NodeOptions no;
-  no.domain = opt.domain;
-  no.name = dds::participant_name("target", opt.id);
-  node_ = std::make_unique<dds::Node>(no);
-}
-
-void TargetApp::stop() {
-  stop_.store(true);
-  node_->wake();
-}
+TargetApp::TargetApp(const TargetOptions& opt)
+    : NodeApp(opt.domain, dds::participant_name("target", opt.id)), opt_(opt) {}
 
 int TargetApp::run() {
   dds::Node& node = *node_;

@@ -35,17 +35,8 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-WorldApp::WorldApp(const WorldOptions& opt) : opt_(opt) {
-  dds::NodeOptions no;
-  no.domain = opt.domain;
-  no.name = dds::participant_name("world");
-  node_ = std::make_unique<dds::Node>(no);
-}
-
-void WorldApp::stop() {
-  stop_.store(true);
-  node_->wake();
-}
+WorldApp::WorldApp(const WorldOptions& opt)
+    : NodeApp(opt.domain, dds::participant_name("world")), opt_(opt) {}
 
 int WorldApp::run() {
   const auto t_start = steady::now();

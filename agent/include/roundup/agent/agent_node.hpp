@@ -18,19 +18,15 @@ struct AgentOptions {
   double world_lost_exit = 3.0;  ///< s after the world is lost before exiting
 };
 
-class AgentApp {
+class AgentApp : public dds::NodeApp {
  public:
   /// Creates the DDS entities; throws if one cannot be created.
   explicit AgentApp(const AgentOptions& opt);
   /// Runs the mission; returns a process exit code (process.hpp).
   int run();
-  /// Thread-safe; makes run() return soon.
-  void stop();
 
  private:
   AgentOptions opt_;
-  std::atomic<bool> stop_{false};
-  std::unique_ptr<dds::Node> node_;
 };
 
 }  // namespace roundup::agent

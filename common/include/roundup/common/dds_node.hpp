@@ -111,6 +111,28 @@ class Node : public fdds::DomainParticipantListener {
   std::atomic<uint64_t> written_{0};
 };
 
+/// What every process application holds: its node and a stop flag.
+/// stop() is thread-safe and wakes the node's wait.
+class NodeApp {
+ public:
+  virtual ~NodeApp() = default;
+  void stop() {
+    stop_.store(true);
+    node_->wake();
+  }
+
+ protected:
+  /// Creates the participant; throws if it cannot be created.
+  NodeApp(int domain, const std::string& participant) {
+    NodeOptions no;
+    no.domain = domain;
+    no.name = participant;
+    node_ = std::make_unique<Node>(no);
+  }
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<Node> node_;
+};
+
 /// Take every available sample of type T from `r` into `out`; returns the
 /// number taken. Samples without valid data (disposals) are skipped.
 template <class T>

@@ -16,16 +16,13 @@ struct TargetOptions {
   double world_lost_exit = 3.0;
 };
 
-class TargetApp {
+class TargetApp : public dds::NodeApp {
  public:
   explicit TargetApp(const TargetOptions& opt);
   int run();
-  void stop();
 
  private:
   TargetOptions opt_;
-  std::atomic<bool> stop_{false};
-  std::unique_ptr<dds::Node> node_;
 };
 
 }  // namespace roundup::target

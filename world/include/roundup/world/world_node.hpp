@@ -20,17 +20,14 @@ struct WorldOptions {
   double startup_timeout = 30.0; ///< s for every process to report ready
 };
 
-class WorldApp {
+class WorldApp : public dds::NodeApp {
  public:
   explicit WorldApp(const WorldOptions& opt);
   /// Returns 0 if the mission succeeded, 1 if it failed (process.hpp).
   int run();
-  void stop();
 
  private:
   WorldOptions opt_;
-  std::atomic<bool> stop_{false};
-  std::unique_ptr<dds::Node> node_;
 };
 
 }  // namespace roundup::world

@@ -445,6 +445,10 @@ std::vector<Field> make_fields() {
       field(target, "wall_range", &T::wall_range, non_negative(), "m",
             "wall repulsion starts this far from a wall"),
       field(target, "k_wall", &T::k_wall, non_negative(), "", "wall repulsion gain"),
+      field(target, "wall_slide", &T::wall_slide, non_negative(), "m",
+            "desired velocity into a wall turns along it, escape heading reflected, this close"),
+      field(target, "wall_keep", &T::wall_keep, non_negative(), "m",
+            "no desired velocity into a wall at or below this distance from it"),
 
       field(obstacles, "static_count", &O::static_count, closed(0, 1000), "", "static obstacles"),
       field(obstacles, "static_radius", &O::static_radius, positive(), "m",

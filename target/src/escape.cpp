@@ -29,7 +29,57 @@ Vec2 inverse_repulsion(const Vec2& away, double d, double gain, double range) {
 /// Index of a target from its id (target_id(j) = kTargetIdBase + 1 + j).
 int target_index(int id) { return id - kTargetIdBase - 1; }
 
+/// 1 at or beyond `slide` m from a wall, 0 at or below `keep`, linear
+/// between (a step at `keep` when slide <= keep).
+double wall_fade(double d, double keep, double slide) {
+  if (slide <= keep) return d > keep ? 1.0 : 0.0;
+  return std::clamp((d - keep) / (slide - keep), 0.0, 1.0);
+}
+
 }  // namespace
+
+Vec2 slide_along_walls(const Vec2& v, const Vec2& x, double heading, const ArenaParams& arena,
+                       double keep, double slide) {
+  // Ours (the paper's targets have only the wall repulsion, and ours got
+  // pinned: the flee and escape terms pressed them into a wall or corner,
+  // where a unicycle with its nose in the wall cannot turn away and the
+  // safety layer froze it; no pursuer fits behind such a target, so the
+  // run timed out). Per axis, the component of v that points INTO a wall
+  // closer than `slide` is scaled by wall_fade (gone at `keep`), and the
+  // speed given up goes to the component along the wall, so the target
+  // turns and runs along the wall at the speed it asked for (the turn
+  // starts `slide - keep` m early, several turn radii R_min). In a corner,
+  // with both axes blocked, nothing is restored: the target stays `keep`
+  // from both walls, which leaves room for a pursuer to pass behind it.
+  const double speed = v.norm();
+  if (slide <= 0.0 || speed < 1e-9) return v;
+  const double dist_lo[2] = {x.x(), x.y()};
+  const double dist_hi[2] = {arena.width - x.x(), arena.height - x.y()};
+  double c[2] = {v.x(), v.y()};
+  bool blocked[2] = {false, false};
+  for (int a = 0; a < 2; ++a) {
+    const double d = c[a] < 0.0 ? dist_lo[a] : dist_hi[a];
+    if (c[a] != 0.0 && d < slide) {
+      blocked[a] = true;
+      c[a] *= wall_fade(d, keep, slide);
+    }
+  }
+  if (blocked[0] != blocked[1]) {
+    const int a = blocked[0] ? 0 : 1;  // blocked axis
+    const int b = 1 - a;               // along the wall
+    const double along = std::sqrt(std::max(0.0, speed * speed - c[a] * c[a]));
+    // Side: that of v's own along-wall part; when v points (nearly) straight
+    // into the wall, the side the target is already heading to (no reversal
+    // of its turn), else towards the farther wall.
+    double side = c[b];
+    if (std::abs(side) < 0.05 * speed) {
+      side = b == 0 ? std::cos(heading) : std::sin(heading);
+      if (std::abs(side) < 1e-6) side = dist_hi[b] - dist_lo[b];
+    }
+    c[b] = side >= 0.0 ? along : -along;
+  }
+  return Vec2(c[0], c[1]);
+}
 
 std::vector<int> group_of_targets(const TargetParams& tp) {
   const int n = std::max(tp.count, 0);
@@ -152,8 +202,31 @@ EscapeTerms escape_terms(const SensorFrame& frame, int index, const Params& p) {
   // Virtual walls (Cao), the same form as (14).
   t.wall = agent::wall_repulsion(x, p.arena, tp.k_wall, tp.wall_range);
 
-  t.total = clip_norm(t.flee + t.escape + t.cohesion + t.separation + t.obstacle + t.wall,
-                      tp.v_max);
+  // Ours: the law's velocity may not press the target into a wall it is
+  // close to; it slides along it instead (slide_along_walls). The wall
+  // repulsion itself is added afterwards, unchanged.
+  // Ours: the escape heading is reflected off a wall it approaches. Within
+  // wall_slide of a wall, its component into the wall is multiplied by
+  // 2 fade - 1 (1 at wall_slide, 0 midway, -1 at wall_keep): the target
+  // turns along the wall, then away from it, instead of being driven into
+  // it or into a corner by its fixed heading (the paper's targets keep
+  // their heading; ours pinned themselves in corners and runs timed out).
+  // Tried: sliding only (no reflection) gave 227-235/288 vs 233/288 of the
+  // baseline (seeds 1-24); with the reflection 245/288.
+  {
+    const double lo[2] = {x.x(), x.y()};
+    const double hi[2] = {p.arena.width - x.x(), p.arena.height - x.y()};
+    for (int a = 0; a < 2; ++a) {
+      double& c = a == 0 ? t.escape.x() : t.escape.y();
+      const double d = c < 0.0 ? lo[a] : hi[a];
+      if (tp.wall_slide > 0.0 && c != 0.0 && d < tp.wall_slide)
+        c *= 2.0 * wall_fade(d, tp.wall_keep, tp.wall_slide) - 1.0;
+    }
+  }
+  const Vec2 law = t.flee + t.escape + t.cohesion + t.separation + t.obstacle;
+  const Vec2 slid = slide_along_walls(law, x, frame.heading, p.arena, tp.wall_keep, tp.wall_slide);
+  t.wall_slide = slid - law;
+  t.total = clip_norm(slid + t.wall, tp.v_max);
   return t;
 }
 

@@ -214,6 +214,66 @@ TEST(EscapeTerms, ObstacleAndWall) {
   expect_vec(t.wall, 32.0, 0.0);
 }
 
+// ---------------------------------------------------------------- walls
+
+TEST(SlideAlongWalls, TurnsIntoWallPartAlongTheWall) {
+  const ArenaParams arena;  // 200 x 200
+  // 15 m from the north wall, keep 10, slide 20: fade 0.5. (1, 4) -> north
+  // part 2, the rest of the speed sqrt(17 - 4) along the wall (east).
+  Vec2 v = slide_along_walls(Vec2(1, 4), Vec2(100, 185), 0.0, arena, 10, 20);
+  expect_vec(v, std::sqrt(13.0), 2.0);
+  // at keep: nothing into the wall, the full speed along it
+  v = slide_along_walls(Vec2(-1, 4), Vec2(100, 190), 0.0, arena, 10, 20);
+  expect_vec(v, -std::sqrt(17.0), 0.0);
+  // straight into the wall: the side the target is heading to (west here)
+  v = slide_along_walls(Vec2(0, 4), Vec2(100, 195), kPi - 0.5, arena, 10, 20);
+  expect_vec(v, -4.0, 0.0);
+  // away from the wall, or beyond slide: unchanged
+  expect_vec(slide_along_walls(Vec2(1, -4), Vec2(100, 195), 0.0, arena, 10, 20), 1, -4);
+  expect_vec(slide_along_walls(Vec2(1, 4), Vec2(100, 170), 0.0, arena, 10, 20), 1, 4);
+  // into a corner (both walls at keep): nothing left, nothing restored
+  expect_vec(slide_along_walls(Vec2(3, 4), Vec2(192, 192), 0.0, arena, 10, 20), 0, 0);
+  // off (slide 0): unchanged even at the wall
+  expect_vec(slide_along_walls(Vec2(0, 4), Vec2(100, 199), 0.0, arena, 10, 0), 0, 4);
+}
+
+TEST(EscapeTerms, PursuerBehindDoesNotPressTheTargetIntoTheWall) {
+  Params p;  // wall_keep 10, wall_slide 20, wall_range 15
+  p.target.escape = EscapeMode::Formation;
+  p.target.heading_deg = 0.0;  // escape east, along the wall
+  SensorFrame f = frame_at(0, 100, 190);  // 10 m from the north wall
+  f.heading = kPi / 2.0 - 0.3;            // nose north-north-east
+  f.uavs = {det(1, 100, 185)};            // a pursuer 5 m south of it
+  const EscapeTerms t = escape_terms(f, 0, p);
+  // the flee (2.1 m/s north) would press the target into the wall ...
+  expect_vec(t.flee, 0.0, 60.0 * (1.0 / 5.0 - 1.0 / 40.0) / 5.0);
+  // ... but nothing of the desired velocity points north (only the wall
+  // term's push south, 1 m/s, is left), and its speed |(4, 2.1)| goes
+  // along the wall
+  EXPECT_LE(t.total.y(), 0.0);
+  expect_vec(t.total, std::hypot(4.0, t.flee.y()), -1.0);
+  // the command turns the target's nose away from the wall (clockwise)
+  const Command c = escape_command(f, 0, p);
+  EXPECT_GT(c.v, 0.0);
+  EXPECT_LT(c.omega, 0.0);
+}
+
+TEST(EscapeTerms, EscapeHeadingIsReflectedOffAWall) {
+  Params p;  // wall_keep 10, wall_slide 20
+  p.target.escape = EscapeMode::Formation;
+  p.target.heading_deg = 90.0;  // escape (0, 4), north
+  // 10 m from the north wall (wall_keep): reversed, (0, -4)
+  expect_vec(escape_terms(frame_at(0, 100, 190), 0, p).escape, 0.0, -4.0);
+  // 15 m (midway): the part into the wall is gone
+  expect_vec(escape_terms(frame_at(0, 100, 185), 0, p).escape, 0.0, 0.0);
+  // 25 m: unchanged; heading away from a near wall: unchanged
+  expect_vec(escape_terms(frame_at(0, 100, 175), 0, p).escape, 0.0, 4.0);
+  expect_vec(escape_terms(frame_at(0, 100, 5), 0, p).escape, 0.0, 4.0);
+  // off
+  p.target.wall_slide = 0.0;
+  expect_vec(escape_terms(frame_at(0, 100, 190), 0, p).escape, 0.0, 4.0);
+}
+
 TEST(EscapeCommand, RespectsLimitsOverRandomFrames) {
   Params p;
   Rng rng(11, 3);

@@ -72,6 +72,16 @@ struct TargetParams {
   double beta = 40.0;         ///< obstacle repulsion gain (14) for targets
   double wall_range = 15.0;   ///< m, wall repulsion starts this far from a wall
   double k_wall = 40.0;       ///< wall repulsion gain
+  /// m: within this distance of a wall, the part of a target's desired
+  /// velocity (all terms but the wall's) that points into the wall fades
+  /// out and is turned along the wall, and the escape heading is reflected
+  /// off it (ours: targets got pinned at walls); 0 = off. 20 with
+  /// wall_keep 10: 245/288 runs succeed (seeds 1-24) vs 233 without.
+  double wall_slide = 20.0;
+  /// m: at or below this distance from a wall, nothing of the desired
+  /// velocity points into it and the escape heading's part into it is
+  /// reversed (room for a pursuer to pass behind the target)
+  double wall_keep = 10.0;
 };
 
 struct ObstacleParams {

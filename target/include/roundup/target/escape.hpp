@@ -28,8 +28,16 @@ struct EscapeTerms {
   Vec2 separation{0, 0};
   Vec2 obstacle{0, 0};
   Vec2 wall{0, 0};
+  /// change made by slide_along_walls to the sum of the other terms (ours)
+  Vec2 wall_slide{0, 0};
   Vec2 total{0, 0};
 };
+
+/// `v` with its components into walls closer than `slide` m faded out (none
+/// left at `keep` m) and the speed given up turned along the wall (one wall
+/// only; in a corner nothing is restored). Ours; see escape.cpp.
+Vec2 slide_along_walls(const Vec2& v, const Vec2& x, double heading, const ArenaParams& arena,
+                       double keep, double slide);
 
 /// Escape terms from one sensor frame of target `index`.
 EscapeTerms escape_terms(const SensorFrame& frame, int index, const Params& p);

@@ -12,6 +12,7 @@
 #include "roundup/common/dds_convert.hpp"
 #include "roundup/common/process.hpp"
 #include "roundup/common/session.hpp"
+#include "roundup/common/stats.hpp"
 
 namespace roundup::agent {
 
@@ -201,11 +202,9 @@ int AgentApp::run() {
     node.wait(std::chrono::milliseconds(frames.empty() ? 100 : 5));
   }
 
-  if (!compute_ms.empty()) {
-    std::sort(compute_ms.begin(), compute_ms.end());
+  if (!compute_ms.empty())
     spdlog::info("{} decisions, compute per tick p50 {:.3f} ms, p99 {:.3f} ms", compute_ms.size(),
-                 compute_ms[compute_ms.size() / 2], compute_ms[compute_ms.size() * 99 / 100]);
-  }
+                 percentile(compute_ms, 0.5), percentile(compute_ms, 0.99));
   return kExitSuccess;
 }
 

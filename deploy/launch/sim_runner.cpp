@@ -26,7 +26,7 @@ SimResult run_in_process(const Params& p, const std::string& out_dir) {
     std::map<int, Claim> next_claims;
     for (const SensorFrame& f : frames) {
       if (is_target_id(f.uav_id)) {
-        cmds[f.uav_id] = target::escape_command(f, f.uav_id - kTargetIdBase - 1, p);
+        cmds[f.uav_id] = target::escape_command(f, target_index(f.uav_id), p);
         continue;
       }
       agent::DecisionInput in;

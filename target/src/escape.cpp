@@ -26,9 +26,6 @@ Vec2 inverse_repulsion(const Vec2& away, double d, double gain, double range) {
   return away * (gain * (1.0 / d - 1.0 / range) / d);
 }
 
-/// Index of a target from its id (target_id(j) = kTargetIdBase + 1 + j).
-int target_index(int id) { return id - kTargetIdBase - 1; }
-
 /// 1 at or beyond `slide` m from a wall, 0 at or below `keep`, linear
 /// between (a step at `keep` when slide <= keep).
 double wall_fade(double d, double keep, double slide) {

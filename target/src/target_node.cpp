@@ -42,7 +42,7 @@ int TargetApp::run() {
   const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
   if (!joined.info) return joined.exit_code;
   const Params& p = joined.info->params;
-  const int index = opt_.id - kTargetIdBase - 1;
+  const int index = target_index(opt_.id);
 
   std::vector<msg::Clock> clock_in;
   std::vector<msg::SensorFrame> sensor_in;

@@ -13,6 +13,7 @@
 #include "roundup/common/process.hpp"
 #include "roundup/common/scenario.hpp"
 #include "roundup/common/session.hpp"
+#include "roundup/common/stats.hpp"
 #include "roundup/world/world.hpp"
 
 namespace roundup::world {
@@ -27,11 +28,6 @@ double seconds_since(steady::time_point t) {
   return std::chrono::duration<double>(steady::now() - t).count();
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
 
 }  // namespace
 

@@ -189,5 +189,7 @@ constexpr int kTargetIdBase = 100;
 inline int mission_id(int index) { return index + 1; }
 inline int target_id(int index) { return kTargetIdBase + 1 + index; }
 inline bool is_target_id(int id) { return id > kTargetIdBase; }
+/// Index 0..m-1 of target `id` (the inverse of target_id).
+inline int target_index(int id) { return id - kTargetIdBase - 1; }
 
 }  // namespace roundup

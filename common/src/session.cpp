@@ -12,13 +12,6 @@
 
 namespace roundup::dds {
 
-std::vector<RosterEntry> make_roster(const Params& p) {
-  std::vector<RosterEntry> r;
-  for (int i = 0; i < p.uav.count; ++i) r.push_back(RosterEntry{mission_id(i), Role::Mission});
-  for (int j = 0; j < p.target.count; ++j) r.push_back(RosterEntry{target_id(j), Role::Target});
-  return r;
-}
-
 msg::Scenario to_msg(const ScenarioInfo& s) {
   msg::Scenario m;
   m.name(s.params.name.substr(0, 64));
@@ -61,7 +54,8 @@ std::optional<ScenarioInfo> wait_for_scenario(Node& node, fdds::DataReader* read
   ScenarioInfo info;
   info.yaml = m.params_yaml();
   info.params = parse_scenario(info.yaml, "roundup/scenario");
-  info.roster = make_roster(info.params);
+  for (const auto& e : m.roster())  // as the world published it
+    info.roster.push_back(RosterEntry{e.uav_id(), static_cast<Role>(e.role())});
   return info;
 }
 

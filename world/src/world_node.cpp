@@ -38,10 +38,10 @@ int WorldApp::run() {
   const auto t_start = steady::now();
   dds::ScenarioInfo info;
   info.params = load_scenario(opt_.scenario_path, opt_.overrides);
-  info.roster = dds::make_roster(info.params);
   info.yaml = to_yaml(info.params);
   const Params& p = info.params;
   World world(p);  // throws with a clear message if the starts do not fit
+  info.roster = world.roster();  // the world's roster is the one published
 
   dds::Node& node = *node_;
   auto* scenario_w = node.writer(TopicKind::Scenario);

@@ -25,9 +25,6 @@ struct ScenarioInfo {
   std::string yaml;
 };
 
-/// The roster of a scenario: mission UAVs 1..n, then targets 101..100+m.
-std::vector<RosterEntry> make_roster(const Params& p);
-
 /// The scenario sample the world publishes.
 msg::Scenario to_msg(const ScenarioInfo& s);
 

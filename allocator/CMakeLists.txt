@@ -3,6 +3,7 @@
 add_library(roundup_allocator STATIC
   src/assignment.cpp
   src/allocation.cpp
+  src/auction.cpp
   src/fusion.cpp)
 target_include_directories(roundup_allocator PUBLIC include)
 target_link_libraries(roundup_allocator PUBLIC roundup_common)

@@ -5,7 +5,7 @@ add_library(roundup_world_core STATIC
   src/referee.cpp
   src/report.cpp)
 target_include_directories(roundup_world_core PUBLIC include)
-target_link_libraries(roundup_world_core PUBLIC roundup_common PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(roundup_world_core PUBLIC roundup_common PRIVATE roundup_allocator nlohmann_json::nlohmann_json)
 roundup_warnings(roundup_world_core)
 
 add_library(roundup_world_node STATIC src/world_node.cpp)

@@ -55,6 +55,10 @@ int AgentApp::run() {
   auto* command_w = node.writer(TopicKind::Command);
   auto* perception_w = node.writer(TopicKind::Perception);
   auto* claim_w = node.writer(TopicKind::Claim);
+  // Bids exist in every run (so that discovery does not depend on the
+  // method) but carry samples only with method auction.
+  auto* bid_r = node.reader(TopicKind::Bid);
+  auto* bid_w = node.writer(TopicKind::Bid);
 
   dds::JoinSpec spec;
   spec.uav_id = opt_.id;
@@ -65,9 +69,11 @@ int AgentApp::run() {
   // sensor and clock writers, and the world's command reader.
   spec.discovered = [&](const dds::ScenarioInfo& s) {
     const int n = s.params.uav.count;
+    const bool bids = s.params.method != Method::Auction ||
+                      (dds::matched(bid_r) >= n && dds::matched(bid_w) >= n);
     return dds::matched(perception_r) >= n && dds::matched(claim_r) >= n && dds::matched(perception_w) >= n &&
            dds::matched(claim_w) >= n && dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 &&
-           dds::matched(command_w) >= 1;
+           dds::matched(command_w) >= 1 && bids;
   };
   spec.missing = [&](const dds::ScenarioInfo& s) {
     return fmt::format("matched {} of {} mission UAVs' perception writers, world sensor writer {}, clock {}",
@@ -83,6 +89,9 @@ int AgentApp::run() {
   std::map<int64_t, SensorFrame> frames;
   std::map<int, ByTick<Perception>> perceptions;
   std::map<int, ByTick<Claim>> claims;
+  std::map<int, ByTick<Bid>> bids;
+  std::set<int> warned_disagree;
+  int64_t out_of_range_ticks = 0;
   std::set<int> warned_late;
   bool finished = false;
   std::optional<steady::time_point> world_lost_at;
@@ -92,6 +101,8 @@ int AgentApp::run() {
   std::vector<msg::SensorFrame> sensor_in;
   std::vector<msg::Perception> perception_in;
   std::vector<msg::Claim> claim_in;
+  std::vector<msg::Bid> bid_in;
+  const bool auction = p.method == Method::Auction;
   const bool lockstep = p.clock == ClockMode::Lockstep;
   // Peers' messages are only needed once this UAV's frame is there: they
   // wake the loop only while it waits for a late peer.
@@ -100,6 +111,7 @@ int AgentApp::run() {
     if (on == peers_wake) return;
     node.set_wakeup(perception_r, on);
     node.set_wakeup(claim_r, on);
+    node.set_wakeup(bid_r, on);
     peers_wake = on;
   };
   wake_on_peers(false);
@@ -109,10 +121,12 @@ int AgentApp::run() {
     sensor_in.clear();
     perception_in.clear();
     claim_in.clear();
+    bid_in.clear();
     dds::take_all(clock_r, clock_in);
     dds::take_all(sensor_r, sensor_in);
     dds::take_all(perception_r, perception_in);
     dds::take_all(claim_r, claim_in);
+    dds::take_all(bid_r, bid_in);
     for (const auto& c : clock_in) {
       if (c.finished()) finished = true;
       clocks[c.tick()] = std::vector<int>(c.live_ids().begin(), c.live_ids().end());
@@ -124,6 +138,7 @@ int AgentApp::run() {
     }
     for (const auto& m : perception_in) perceptions[m.uav_id()].put(dds::from_msg(m));
     for (const auto& m : claim_in) claims[m.uav_id()].put(dds::from_msg(m));
+    for (const auto& m : bid_in) bids[m.uav_id()].put(dds::from_msg(m));
     for (const auto& ev : node.take_peer_events()) {
       if (ev.name == dds::participant_name("world") && ev.kind != dds::PeerEvent::Discovered) {
         spdlog::warn("the world process left the domain ({}); stopping commands",
@@ -158,7 +173,8 @@ int AgentApp::run() {
         if (lockstep && k > 0) {
           for (int id : live) {
             if (id == opt_.id || is_target_id(id)) continue;
-            if (!perceptions[id].at(k - 1) || !claims[id].at(k - 1)) complete = false;
+            if (!perceptions[id].at(k - 1) || !claims[id].at(k - 1) || (auction && !bids[id].at(k - 1)))
+              complete = false;
           }
         }
         const double waited = std::chrono::duration<double>(steady::now() - frame_arrived).count();
@@ -176,6 +192,8 @@ int AgentApp::run() {
                            k, id, k - 1, p.runtime.peer_wait);
             if (pe) in.peer_perceptions.push_back(*pe);
             if (cl) in.peer_claims.push_back(*cl);
+            if (auction)
+              if (const Bid* b = bids[id].latest_at_or_before(k - 1)) in.peer_bids.push_back(*b);
           }
           const auto t0 = steady::now();
           const DecisionOutput out = core.step(in);
@@ -185,6 +203,16 @@ int AgentApp::run() {
           msg::Command cmd = dds::to_msg(out.command);
           perception_w->write(&pm);
           claim_w->write(&cm);
+          if (out.has_bid) {
+            msg::Bid bm = dds::to_msg(out.bid);
+            bid_w->write(&bm);
+          }
+          for (int peer : out.digest_disagreements)
+            if (warned_disagree.insert(peer).second)
+              spdlog::error("tick {}: uav {} had the same input digest as this UAV at tick {} but another "
+                            "allocation (a determinism bug; reported once per peer)",
+                            k, peer, k - 1);
+          if (out.peers_out_of_range > 0) ++out_of_range_ticks;
           command_w->write(&cmd);
           frames.erase(frames.begin());
           if (!frames.empty()) frame_arrived = steady::now();
@@ -202,6 +230,9 @@ int AgentApp::run() {
     node.wait(std::chrono::milliseconds(frames.empty() ? 100 : 5));
   }
 
+  if (out_of_range_ticks > 0)
+    spdlog::info("{} ticks with peers beyond comm_range {:.0f} m (not heard)", out_of_range_ticks,
+                 p.uav.comm_range);
   if (!compute_ms.empty())
     spdlog::info("{} decisions, compute per tick p50 {:.3f} ms, p99 {:.3f} ms", compute_ms.size(),
                  percentile(compute_ms, 0.5), percentile(compute_ms, 0.99));

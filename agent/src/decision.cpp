@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <set>
+#include <string>
 
 #include "roundup/common/bezier.hpp"
 #include "roundup/common/rng.hpp"
@@ -10,6 +13,14 @@ namespace roundup::agent {
 
 using allocator::PursuerState;
 using allocator::TargetTrack;
+
+namespace {
+std::string fmt_cost(double c) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", c);
+  return buf;
+}
+}  // namespace
 
 uint64_t input_digest(const allocator::FusedPicture& picture,
                       const std::vector<PursuerState>& pursuers) {
@@ -24,14 +35,66 @@ uint64_t input_digest(const allocator::FusedPicture& picture,
   return h.value();
 }
 
-AgentCore::AgentCore(int uav_id, const Params& params) : id_(uav_id), p_(params) {}
+std::vector<allocator::Pin> resolve_conflicts(const std::vector<Claim>& claims) {
+  // (cluster key, slot) -> best (cost, id) so far and how many claim it.
+  struct Contest {
+    double cost = 0;
+    int id = 0;
+    int claimants = 0;
+  };
+  std::map<std::pair<int, int>, Contest> by_slot;
+  for (const Claim& c : claims) {
+    if (c.cluster < 0 || c.slot < 0) continue;
+    Contest& k = by_slot[{c.cluster, c.slot}];
+    if (k.claimants == 0 || c.cost < k.cost || (c.cost == k.cost && c.uav_id < k.id)) {
+      k.cost = c.cost;
+      k.id = c.uav_id;
+    }
+    ++k.claimants;
+  }
+  std::vector<allocator::Pin> pins;
+  for (const auto& [slot, k] : by_slot)
+    if (k.claimants > 1) pins.push_back(allocator::Pin{k.id, slot.first, slot.second});
+  return pins;
+}
+
+AgentCore::AgentCore(int uav_id, const Params& params)
+    : id_(uav_id),
+      p_(params),
+      bidder_(uav_id, allocator::AuctionParams{params.allocation.auction_epsilon,
+                                               params.allocation.auction_max_rounds,
+                                               params.allocation.auction_release}) {}
 
 allocator::Allocation AgentCore::allocate(const std::vector<PursuerState>& pursuers,
-                                          const std::vector<TargetTrack>& tracks,
-                                          int64_t tick) const {
-  if (p_.method == Method::Greedy)
+                                          const std::vector<TargetTrack>& tracks, int64_t tick,
+                                          const std::vector<Claim>& heard_claims,
+                                          const std::vector<Bid>& heard_bids, DecisionOutput& out) {
+  candidates_.clear();
+  conflicts_resolved_ = 0;
+  if (p_.method == Method::Greedy) {
+    // No coordination, so no conflict rule. Explain: distance to each target.
+    for (const auto& t : tracks)
+      candidates_.push_back(Claim::SlotCost{t.id, 0, (t.position - frame_position_).norm()});
     return allocator::allocate_greedy(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena);
-  return allocator::allocate_hungarian(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena);
+  }
+  const allocator::SlotProblem problem =
+      allocator::build_slot_problem(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena);
+  if (const int row = problem.row(id_); row >= 0) {
+    for (std::size_t j = 0; j < problem.slots.size(); ++j) {
+      const auto& s = problem.slots[j];
+      candidates_.push_back(Claim::SlotCost{problem.frame.clusters[static_cast<std::size_t>(s.cluster)].key(),
+                                            s.index, problem.cost(row, static_cast<Eigen::Index>(j))});
+    }
+  }
+  if (p_.method == Method::Auction) {
+    out.bid = bidder_.round(problem, heard_bids, tick);
+    out.has_bid = true;
+    return bidder_.allocation(problem);
+  }
+  // hungarian: the conflict rule's pins, then the exact assignment.
+  const std::vector<allocator::Pin> pins = resolve_conflicts(heard_claims);
+  conflicts_resolved_ = static_cast<uint32_t>(pins.size());
+  return allocator::allocate_hungarian(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena, pins);
 }
 
 ControlInput AgentCore::control_input(const SensorFrame& frame,
@@ -47,7 +110,12 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
   for (const auto& o : frame.obstacles)
     in.obstacles.push_back(ObstacleView{o.position, o.velocity, o.radius});
 
-  const allocator::Assignment* mine = has_allocation_ ? allocation_.find(id_) : nullptr;
+  // Method auction: while outbid (between rounds) it keeps to the last slot
+  // it held, instead of stopping.
+  const bool fallback = p_.method == Method::Auction && has_allocation_ &&
+                        !(allocation_.find(id_) && allocation_.find(id_)->cluster >= 0) && last_held_;
+  const allocator::Allocation& A = fallback ? *last_held_ : allocation_;
+  const allocator::Assignment* mine = has_allocation_ ? A.find(id_) : nullptr;
   if (!mine || mine->cluster < 0) {
     if (picture_.empty() && p_.allocation.search_radius > 0) {
       // No target known to anyone: sweep a rotating ring around the arena
@@ -63,7 +131,7 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
   in.has_goal = true;
   in.goal = mine->slot_position;
   {
-    const auto& members = allocation_.clusters[static_cast<std::size_t>(mine->cluster)].target_ids;
+    const auto& members = A.clusters[static_cast<std::size_t>(mine->cluster)].target_ids;
     Vec2 v(0, 0);
     int m = 0;
     for (const auto& t : picture_.tracks())
@@ -76,11 +144,11 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
 
   // (17)-(18): the team of this cluster, its centroid and its closest and
   // farthest member, seen from the cluster's predicted centre.
-  const auto& cluster = allocation_.clusters[static_cast<std::size_t>(mine->cluster)];
+  const auto& cluster = A.clusters[static_cast<std::size_t>(mine->cluster)];
   Vec2 sum(0, 0);
   int n = 0;
   double dmin = INFINITY, dmax = 0;
-  for (const auto& a : allocation_.assignments) {
+  for (const auto& a : A.assignments) {
     if (a.cluster != mine->cluster) continue;
     auto it = std::find_if(pursuers.begin(), pursuers.end(),
                            [&](const PursuerState& s) { return s.id == a.pursuer_id; });
@@ -134,12 +202,29 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
     return std::binary_search(in.live_ids.begin(), in.live_ids.end(), id);
   };
 
-  // 1. Fusion of the previous tick's perceptions of every live mission UAV,
-  // its own included (DESIGN.md "The allocation", step 1).
+  frame_position_ = in.frame.position;
+
+  // Peers it hears: live, and within uav.comm_range of it (by the position
+  // of their own latest perception; 0 = everybody).
+  std::set<int> heard;
+  for (const auto& p : in.peer_perceptions) {
+    if (p.uav_id == id_ || !is_live(p.uav_id)) continue;
+    if (p_.uav.comm_range > 0 && (p.position - in.frame.position).norm() > p_.uav.comm_range) {
+      ++out.peers_out_of_range;
+      continue;
+    }
+    heard.insert(p.uav_id);
+  }
+  const auto hears = [&](int id) {
+    return p_.uav.comm_range <= 0 ? (id != id_ && is_live(id)) : heard.count(id) > 0;
+  };
+
+  // 1. Fusion of the previous tick's perceptions of every live mission UAV
+  // it hears, its own included (DESIGN.md "The allocation", step 1).
   std::vector<const Perception*> perceptions;
   if (own_previous_) perceptions.push_back(&*own_previous_);
   for (const auto& p : in.peer_perceptions)
-    if (p.uav_id != id_ && is_live(p.uav_id)) perceptions.push_back(&p);
+    if (p.uav_id != id_ && is_live(p.uav_id) && hears(p.uav_id)) perceptions.push_back(&p);
   std::sort(perceptions.begin(), perceptions.end(),
             [](const Perception* a, const Perception* b) { return a->uav_id < b->uav_id; });
   for (const Perception* p : perceptions)
@@ -153,9 +238,24 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   // 2. The pursuers as their own perceptions report them, each with the
   // target of its previous claim (for the hysteresis of step 4).
   std::map<int, int> previous_target;
-  if (own_previous_claim_) previous_target[id_] = own_previous_claim_->target_id;
-  for (const auto& c : in.peer_claims)
-    if (c.uav_id != id_) previous_target[c.uav_id] = c.target_id;
+  std::vector<Claim> heard_claims;
+  if (own_previous_claim_) {
+    previous_target[id_] = own_previous_claim_->target_id;
+    heard_claims.push_back(*own_previous_claim_);
+  }
+  for (const auto& c : in.peer_claims) {
+    if (c.uav_id == id_ || !hears(c.uav_id)) continue;
+    previous_target[c.uav_id] = c.target_id;
+    heard_claims.push_back(c);
+    // Same inputs must give the same allocation (DESIGN.md step 5).
+    if (own_previous_claim_ && c.tick == own_previous_claim_->tick &&
+        c.input_digest == own_previous_claim_->input_digest &&
+        c.allocation_digest != own_previous_claim_->allocation_digest)
+      out.digest_disagreements.push_back(c.uav_id);
+  }
+  std::vector<Bid> heard_bids;
+  for (const auto& b : in.peer_bids)
+    if (b.uav_id != id_ && hears(b.uav_id)) heard_bids.push_back(b);
   std::vector<PursuerState> pursuers;
   for (const Perception* p : perceptions) {
     auto it = previous_target.find(p->uav_id);
@@ -165,9 +265,24 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   // 3-4. Escape mode, capacities, slots, assignment, once per period.
   const int period = std::max(1, p_.allocation.period_ticks);
   out.input_digest = input_digest(picture_, pursuers);
+  if (p_.method == Method::Auction) {
+    // An auction's allocation depends on the bids it heard and on its own
+    // bidding state too: they are part of its inputs.
+    Fnv1a h;
+    h.add(out.input_digest);
+    h.add(static_cast<int32_t>(id_));
+    for (const auto& b : heard_bids) {
+      h.add(static_cast<int32_t>(b.uav_id));
+      h.add(static_cast<int32_t>(b.cluster_key));
+      h.add(static_cast<int32_t>(b.slot));
+      h.add(b.price);
+    }
+    out.input_digest = h.value();
+  }
   if (!pursuers.empty() && (!has_allocation_ || k % period == 0)) {
-    allocation_ = allocate(pursuers, picture_.tracks(), k);
+    allocation_ = allocate(pursuers, picture_.tracks(), k, heard_claims, heard_bids, out);
     has_allocation_ = true;
+    if (const auto* a = allocation_.find(id_); a && a->cluster >= 0) last_held_ = allocation_;
     ++version_;
     out.allocated = true;
   }
@@ -211,6 +326,29 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
     out.claim.slot = a->slot;
     out.claim.slot_position = a->slot_position;
     out.claim.cost = a->cost;
+  }
+  out.claim.conflicts_resolved = conflicts_resolved_;
+  out.claim.auction_round = p_.method == Method::Auction ? bidder_.round_in_layout() : 0;
+  out.claim.auction_bids = p_.method == Method::Auction ? bidder_.bids_placed() : 0;
+  out.claim.candidates = candidates_;
+  // Explain a change of target: what it left, what it took, the costs.
+  if (own_previous_claim_ && own_previous_claim_->target_id != out.claim.target_id) {
+    const int from = own_previous_claim_->target_id;
+    const int to = out.claim.target_id;
+    std::string why;
+    if (to < 0)
+      why = "no slot for it in this allocation";
+    else if (from < 0)
+      why = "first slot";
+    else if (!picture_.has(from))
+      why = "target " + std::to_string(from) + " left its picture";
+    else if (own_previous_claim_->escape_mode != out.claim.escape_mode)
+      why = std::string("escape mode changed to ") + to_string(static_cast<EscapeMode>(out.claim.escape_mode));
+    else if (out.claim.cluster == own_previous_claim_->cluster)
+      why = "same cluster, nearer member";
+    else
+      why = "cheaper for the team: own cost " + fmt_cost(out.claim.cost) + " m incl. hysteresis";
+    out.claim.change_reason = "target " + std::to_string(from) + " -> " + std::to_string(to) + ": " + why;
   }
   own_previous_ = out.perception;
   own_previous_claim_ = out.claim;

@@ -95,12 +95,6 @@ Assignment unassigned(const PursuerState& p) {
   return a;
 }
 
-struct Slot {
-  int cluster = 0;
-  int index = 0;
-  Vec2 position{0, 0};
-};
-
 }  // namespace
 
 uint64_t Allocation::digest() const {
@@ -269,26 +263,29 @@ std::vector<int> capacities(const std::vector<int>& cluster_sizes, int n_pursuer
   return cap;
 }
 
-Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
-                              const std::vector<TargetTrack>& targets, int64_t now_tick,
-                              double dt, const AllocationParams& ap, const ArenaParams& arena) {
-  const Prepared in = prepare(pursuers, targets, now_tick, dt, ap.lookahead, "allocate_hungarian");
-  const auto& ps = in.pursuers;
-  const auto& ts = in.targets;
-  Allocation out;
+SlotProblem build_slot_problem(const std::vector<PursuerState>& pursuers,
+                               const std::vector<TargetTrack>& targets, int64_t now_tick,
+                               double dt, const AllocationParams& ap, const ArenaParams& arena) {
+  Prepared in = prepare(pursuers, targets, now_tick, dt, ap.lookahead, "build_slot_problem");
+  SlotProblem pr;
+  pr.pursuers = std::move(in.pursuers);
+  pr.targets = std::move(in.targets);
+  const auto& ps = pr.pursuers;
+  const auto& ts = pr.targets;
+  Allocation& out = pr.frame;
   if (ts.empty()) {
-    for (const auto& p : ps) out.assignments.push_back(unassigned(p));
-    return out;
+    pr.cost.resize(static_cast<Eigen::Index>(ps.size()), 0);
+    return pr;
   }
 
   // (15)-(16) escape mode from the predicted positions.
-  const std::vector<std::vector<int>> groups = cluster_targets(ts, ap.r_form);
-  out.mode = classify(groups);
+  pr.groups = cluster_targets(ts, ap.r_form);
+  out.mode = classify(pr.groups);
   const Vec2 swarm = swarm_centroid(ps);  // (17)
 
   std::vector<int> sizes;
   std::vector<double> rank;
-  for (const auto& g : groups) {
+  for (const auto& g : pr.groups) {
     Cluster cl;
     Vec2 sum(0, 0);
     for (int i : g) {
@@ -308,7 +305,6 @@ Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
   // (25) capacities, then capacity slots evenly on each ring, the first one
   // on the side facing the swarm centroid.
   const std::vector<int> cap = capacities(sizes, static_cast<int>(ps.size()), ap.k, rank);
-  std::vector<Slot> slots;
   for (std::size_t c = 0; c < out.clusters.size(); ++c) {
     auto& cl = out.clusters[c];
     cl.capacity = cap[c];
@@ -317,7 +313,7 @@ Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
     for (int q = 0; q < cl.capacity; ++q) {
       const double th = theta0 + 2.0 * kPi * q / cl.capacity;
       const Vec2 raw = cl.centre + cl.ring_radius * Vec2(std::cos(th), std::sin(th));
-      slots.push_back(Slot{static_cast<int>(c), q, clamp_into_arena(raw, ap, arena)});
+      pr.slots.push_back(Slot{static_cast<int>(c), q, clamp_into_arena(raw, ap, arena)});
     }
   }
 
@@ -328,43 +324,73 @@ Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
   std::vector<int> all_ids;  // ascending: ts sorted
   for (const auto& t : ts) all_ids.push_back(t.id);
   const auto n = static_cast<Eigen::Index>(ps.size());
-  const auto s = static_cast<Eigen::Index>(slots.size());
-  Eigen::MatrixXd cost(n, s);
+  const auto s = static_cast<Eigen::Index>(pr.slots.size());
+  pr.cost.resize(n, s);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& p = ps[static_cast<std::size_t>(i)];
     const bool has_prev = p.previous_target >= 0 &&
                           std::binary_search(all_ids.begin(), all_ids.end(), p.previous_target);
     for (Eigen::Index j = 0; j < s; ++j) {
-      const Slot& sl = slots[static_cast<std::size_t>(j)];
+      const Slot& sl = pr.slots[static_cast<std::size_t>(j)];
       double w = (p.position - sl.position).norm();
       if (has_prev) {
         const auto& ids = out.clusters[static_cast<std::size_t>(sl.cluster)].target_ids;
         if (!std::binary_search(ids.begin(), ids.end(), p.previous_target)) w += ap.hysteresis;
       }
-      cost(i, j) = w;
+      pr.cost(i, j) = w;
     }
   }
+  return pr;
+}
 
-  // (24)-(26) exact min-cost assignment, pursuers (ascending id) as rows.
-  const std::vector<int> col = solve_assignment(cost);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto& p = ps[static_cast<std::size_t>(i)];
-    const int j = col[static_cast<std::size_t>(i)];
-    if (j < 0) {
+uint64_t SlotProblem::layout_digest() const {
+  Fnv1a h;
+  h.add(static_cast<int32_t>(frame.mode));
+  for (const auto& cl : frame.clusters) {
+    h.add(static_cast<int32_t>(cl.target_ids.size()));
+    for (int id : cl.target_ids) h.add(static_cast<int32_t>(id));
+    h.add(static_cast<int32_t>(cl.capacity));
+  }
+  return h.value();
+}
+
+int SlotProblem::column(int cluster_key, int slot) const {
+  int offset = 0;
+  for (const auto& cl : frame.clusters) {
+    if (cl.key() == cluster_key) return (slot >= 0 && slot < cl.capacity) ? offset + slot : -1;
+    offset += cl.capacity;
+  }
+  return -1;
+}
+
+int SlotProblem::row(int pursuer_id) const {
+  for (std::size_t i = 0; i < pursuers.size(); ++i)
+    if (pursuers[i].id == pursuer_id) return static_cast<int>(i);
+  return -1;
+}
+
+Allocation make_allocation(const SlotProblem& pr, const std::vector<int>& column_of_row) {
+  Allocation out = pr.frame;
+  out.assignments.clear();
+  out.total_cost = 0;
+  for (std::size_t i = 0; i < pr.pursuers.size(); ++i) {
+    const auto& p = pr.pursuers[i];
+    const int j = i < column_of_row.size() ? column_of_row[i] : -1;
+    if (j < 0 || j >= static_cast<int>(pr.slots.size())) {
       out.assignments.push_back(unassigned(p));
       continue;
     }
-    const Slot& sl = slots[static_cast<std::size_t>(j)];
+    const Slot& sl = pr.slots[static_cast<std::size_t>(j)];
     Assignment a;
     a.pursuer_id = p.id;
     a.cluster = sl.cluster;
     a.slot = sl.index;
     a.slot_position = sl.position;
-    a.cost = cost(i, j);
+    a.cost = pr.cost(static_cast<Eigen::Index>(i), j);
     // The member nearest to the slot (ties: smaller id, members ascending).
     double best = std::numeric_limits<double>::infinity();
-    for (int i_t : groups[static_cast<std::size_t>(sl.cluster)]) {
-      const auto& t = ts[static_cast<std::size_t>(i_t)];
+    for (int i_t : pr.groups[static_cast<std::size_t>(sl.cluster)]) {
+      const auto& t = pr.targets[static_cast<std::size_t>(i_t)];
       const double d = (t.position - sl.position).norm();
       if (d < best) {
         best = d;
@@ -375,6 +401,70 @@ Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
     out.assignments.push_back(a);
   }
   return out;
+}
+
+Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
+                              const std::vector<TargetTrack>& targets, int64_t now_tick,
+                              double dt, const AllocationParams& ap, const ArenaParams& arena,
+                              const std::vector<Pin>& pins) {
+  SlotProblem pr = build_slot_problem(pursuers, targets, now_tick, dt, ap, arena);
+  if (pr.slots.empty()) return make_allocation(pr, {});
+  // Pins: the pinned pursuer can take only its slot, nobody else can take it.
+  // Infinite costs only remove pairs; the optimum over what is left is exact.
+  Eigen::MatrixXd cost = pr.cost;
+  std::vector<bool> row_pinned(pr.pursuers.size(), false);
+  std::vector<bool> col_pinned(pr.slots.size(), false);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (const Pin& pin : pins) {
+    const int i = pr.row(pin.pursuer_id);
+    const int j = pr.column(pin.cluster_key, pin.slot);
+    if (i < 0 || j < 0 || row_pinned[static_cast<std::size_t>(i)] ||
+        col_pinned[static_cast<std::size_t>(j)])
+      continue;
+    row_pinned[static_cast<std::size_t>(i)] = true;
+    col_pinned[static_cast<std::size_t>(j)] = true;
+    const double keep = cost(i, j);
+    cost.row(i).setConstant(inf);
+    cost.col(j).setConstant(inf);
+    cost(i, j) = keep;
+  }
+  // (24)-(26) exact min-cost assignment, pursuers (ascending id) as rows.
+  return make_allocation(pr, solve_assignment(cost));
+}
+
+Score score_against(const SlotProblem& truth, const std::vector<Pin>& claimed) {
+  Score sc;
+  std::vector<int> col(truth.pursuers.size(), -1);
+  std::vector<bool> used(truth.slots.size(), false);
+  for (const Pin& c : claimed) {
+    const int i = truth.row(c.pursuer_id);
+    if (i < 0) continue;  // not a pursuer of the truth (lost)
+    if (c.cluster_key < 0 || c.slot < 0) continue;  // no slot claimed
+    const int j = truth.column(c.cluster_key, c.slot);
+    if (j < 0) {
+      sc.reason = "uav " + std::to_string(c.pursuer_id) + " claims slot " + std::to_string(c.slot) +
+                  " of cluster " + std::to_string(c.cluster_key) + ", not in the true layout";
+      return sc;
+    }
+    if (used[static_cast<std::size_t>(j)]) {
+      sc.reason = "two UAVs claim slot " + std::to_string(c.slot) + " of cluster " +
+                  std::to_string(c.cluster_key);
+      return sc;
+    }
+    used[static_cast<std::size_t>(j)] = true;
+    col[static_cast<std::size_t>(i)] = j;
+  }
+  const auto free_slots = std::count(used.begin(), used.end(), false);
+  const auto idle = std::count(col.begin(), col.end(), -1);
+  if (free_slots > 0 && idle > 0) {
+    sc.reason = std::to_string(idle) + " UAV(s) without a slot while " + std::to_string(free_slots) +
+                " slot(s) are free";
+    return sc;
+  }
+  sc.feasible = true;
+  for (std::size_t i = 0; i < col.size(); ++i)
+    if (col[i] >= 0) sc.cost += truth.cost(static_cast<Eigen::Index>(i), col[i]);
+  return sc;
 }
 
 // The paper's "traditional" method, honestly: each pursuer on its own takes

@@ -112,7 +112,52 @@ msg::Claim to_msg(const Claim& c) {
   m.slot_position(v2(c.slot_position));
   m.cost(c.cost);
   m.escape_mode(c.escape_mode);
+  m.conflicts_resolved(c.conflicts_resolved);
+  m.auction_round(c.auction_round);
+  m.auction_bids(c.auction_bids);
+  for (const auto& s : c.candidates) {
+    if (m.candidates().size() >= 256) break;
+    msg::SlotCost sc;
+    sc.cluster(s.cluster);
+    sc.slot(s.slot);
+    sc.cost(s.cost);
+    m.candidates().push_back(sc);
+  }
+  m.change_reason(c.change_reason.substr(0, 128));
   return m;
+}
+
+msg::Bid to_msg(const Bid& b) {
+  msg::Bid m;
+  m.uav_id(static_cast<uint16_t>(b.uav_id));
+  m.tick(b.tick);
+  m.layout(b.layout);
+  m.round(b.round);
+  m.cluster(b.cluster_key);
+  m.slot(b.slot);
+  m.price(b.price);
+  for (const auto& p : b.prices) {
+    if (m.prices().size() >= 256) break;
+    msg::SlotPrice sp;
+    sp.cluster(p.cluster_key);
+    sp.slot(p.slot);
+    sp.price(p.price);
+    m.prices().push_back(sp);
+  }
+  return m;
+}
+
+Bid from_msg(const msg::Bid& m) {
+  Bid b;
+  b.uav_id = m.uav_id();
+  b.tick = m.tick();
+  b.layout = m.layout();
+  b.round = m.round();
+  b.cluster_key = m.cluster();
+  b.slot = m.slot();
+  b.price = m.price();
+  for (const auto& p : m.prices()) b.prices.push_back(SlotPrice{p.cluster(), p.slot(), p.price()});
+  return b;
 }
 
 Claim from_msg(const msg::Claim& m) {
@@ -128,6 +173,11 @@ Claim from_msg(const msg::Claim& m) {
   c.slot_position = v2(m.slot_position());
   c.cost = m.cost();
   c.escape_mode = m.escape_mode();
+  c.conflicts_resolved = m.conflicts_resolved();
+  c.auction_round = m.auction_round();
+  c.auction_bids = m.auction_bids();
+  for (const auto& s : m.candidates()) c.candidates.push_back(Claim::SlotCost{s.cluster(), s.slot(), s.cost()});
+  c.change_reason = m.change_reason();
   return c;
 }
 

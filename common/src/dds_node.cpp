@@ -27,6 +27,7 @@ const char* topic_name(TopicKind k) {
     case TopicKind::State: return "roundup/state";
     case TopicKind::Perception: return "roundup/perception";
     case TopicKind::Claim: return "roundup/claim";
+    case TopicKind::Bid: return "roundup/bid";
     case TopicKind::Event: return "roundup/event";
     case TopicKind::Status: return "roundup/status";
   }
@@ -37,7 +38,8 @@ const std::vector<TopicKind>& all_topics() {
   static const std::vector<TopicKind> all = {
       TopicKind::Scenario, TopicKind::Clock,      TopicKind::Sensor,
       TopicKind::Command,  TopicKind::State,      TopicKind::Perception,
-      TopicKind::Claim,    TopicKind::Event,      TopicKind::Status};
+      TopicKind::Claim,    TopicKind::Bid,        TopicKind::Event,
+      TopicKind::Status};
   return all;
 }
 
@@ -58,6 +60,7 @@ fdds::TypeSupport type_support(TopicKind k) {
     case TopicKind::State: return fdds::TypeSupport(new StatePubSubType());
     case TopicKind::Perception: return fdds::TypeSupport(new PerceptionPubSubType());
     case TopicKind::Claim: return fdds::TypeSupport(new ClaimPubSubType());
+    case TopicKind::Bid: return fdds::TypeSupport(new BidPubSubType());
     case TopicKind::Event: return fdds::TypeSupport(new EventPubSubType());
     case TopicKind::Status: return fdds::TypeSupport(new StatusPubSubType());
   }
@@ -66,7 +69,7 @@ fdds::TypeSupport type_support(TopicKind k) {
 
 bool keyed(TopicKind k) {
   return k == TopicKind::Sensor || k == TopicKind::Command || k == TopicKind::State ||
-         k == TopicKind::Perception || k == TopicKind::Claim;
+         k == TopicKind::Perception || k == TopicKind::Claim || k == TopicKind::Bid;
 }
 
 // DESIGN.md "Topics": reliability, durability and history of each topic.
@@ -105,6 +108,7 @@ TopicQos topic_qos(TopicKind k) {
       break;
     case TopicKind::Perception:
     case TopicKind::Claim:
+    case TopicKind::Bid:
       // Writers keep the last sample per UAV as designed. Readers keep 4:
       // in lockstep a peer may publish tick k+1 before this reader has taken
       // tick k, and the decision of tick k+1 needs exactly tick k.

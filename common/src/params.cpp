@@ -3,7 +3,14 @@
 namespace roundup {
 
 const char* to_string(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
-const char* to_string(Method m) { return m == Method::Hungarian ? "hungarian" : "greedy"; }
+const char* to_string(Method m) {
+  switch (m) {
+    case Method::Hungarian: return "hungarian";
+    case Method::Greedy: return "greedy";
+    case Method::Auction: return "auction";
+  }
+  return "?";
+}
 const char* to_string(OnCapture m) { return m == OnCapture::Hold ? "hold" : "land"; }
 const char* to_string(EscapeMode m) {
   switch (m) {

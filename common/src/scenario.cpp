@@ -230,7 +230,7 @@ struct Codec<std::vector<int>> {
 };
 
 std::vector<ClockMode> enum_values(ClockMode) { return {ClockMode::Lockstep, ClockMode::Realtime}; }
-std::vector<Method> enum_values(Method) { return {Method::Hungarian, Method::Greedy}; }
+std::vector<Method> enum_values(Method) { return {Method::Hungarian, Method::Greedy, Method::Auction}; }
 std::vector<OnCapture> enum_values(OnCapture) { return {OnCapture::Hold, OnCapture::Land}; }
 std::vector<EscapeMode> enum_values(EscapeMode) {
   return {EscapeMode::Dispersed, EscapeMode::Formation, EscapeMode::Group};
@@ -381,8 +381,8 @@ std::vector<Field> make_fields() {
       field(top, "clock", &P::clock, "",
             "lockstep: the world waits for every command; realtime: fixed wall-clock rate"),
       field(top, "method", &P::method, "",
-            "allocation: hungarian (min-cost matching) or greedy (the paper's traditional "
-            "nearest-target method)"),
+            "allocation: hungarian (min-cost matching on every UAV), auction (distributed "
+            "auction over DDS) or greedy (the paper's traditional nearest-target method)"),
 
       field(arena, "width", &ArenaParams::width, positive(), "m", "arena size along x"),
       field(arena, "height", &ArenaParams::height, positive(), "m", "arena size along y"),
@@ -413,6 +413,8 @@ std::vector<Field> make_fields() {
       field(uav, "sensing_range", &U::sensing_range, positive(), "m",
             "range at which a mission UAV senses targets and UAVs"),
       field(uav, "d_max", &U::d_max, positive(), "m", "obstacle sensing limit D_max of (14)"),
+      field(uav, "comm_range", &U::comm_range, non_negative(), "m",
+            "peers farther than this are not heard (perception, claim, bid); 0 = unlimited"),
 
       field(target, "count", &T::count, closed(1, 100), "", "target UAVs (ids 101..100+count)"),
       field(target, "v_max", &T::v_max, positive(), "m/s", "top speed of a target"),
@@ -529,6 +531,12 @@ std::vector<Field> make_fields() {
             "with no target known, UAVs sweep a ring of this radius around the arena centre"),
       field(allocation, "search_rate", &A::search_rate, non_negative(), "rad/s",
             "angular speed of the search ring"),
+      field(allocation, "auction_epsilon", &A::auction_epsilon, positive(), "m",
+            "method auction: minimum bid increment (result within n * epsilon of the optimum)"),
+      field(allocation, "auction_max_rounds", &A::auction_max_rounds, at_least(1), "rounds",
+            "method auction: rounds without quiescence before epsilon doubles"),
+      field(allocation, "auction_release", &A::auction_release, non_negative(), "m",
+            "method auction: a holder leaves its slot only for one better by more than this"),
 
       field(runtime, "tick_deadline", &R::tick_deadline, positive(), "s (wall)",
             "lockstep: a UAV silent this long is declared lost"),

@@ -17,7 +17,7 @@ msg::Scenario to_msg(const ScenarioInfo& s) {
   m.name(s.params.name.substr(0, 64));
   m.seed(s.params.seed);
   m.clock_mode(s.params.clock == ClockMode::Lockstep ? 0 : 1);
-  m.method(s.params.method == Method::Hungarian ? 0 : 1);
+  m.method(static_cast<uint8_t>(s.params.method));
   m.arena_width(s.params.arena.width);
   m.arena_height(s.params.arena.height);
   m.dt(s.params.time.dt);

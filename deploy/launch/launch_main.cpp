@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("scenario", opt.scenario, "scenario YAML file (see deploy/scenarios/)")->required();
   auto* seed_opt = app.add_option("--seed", seed, "random seed (overrides the scenario's)");
   auto* method_opt = app.add_option("--method", method, "allocation method")
-                         ->check(CLI::IsMember({"hungarian", "greedy"}));
+                         ->check(CLI::IsMember({"hungarian", "greedy", "auction"}));
   auto* clock_opt = app.add_option("--clock", clock, "clock mode")->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--out", opt.out_dir, "output folder (default runs/<scenario>-seed<N>-<method>)");
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));

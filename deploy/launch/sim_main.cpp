@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   CLI::App app{"roundup-sim: run one roundup mission in one process (the same cores as the DDS processes)"};
   app.add_option("scenario", scenario, "scenario YAML file")->required();
   auto* seed_opt = app.add_option("--seed", seed, "random seed");
-  auto* method_opt = app.add_option("--method", method, "hungarian or greedy")->check(CLI::IsMember({"hungarian", "greedy"}));
+  auto* method_opt = app.add_option("--method", method, "hungarian, auction or greedy")->check(CLI::IsMember({"hungarian", "greedy", "auction"}));
   app.add_option("--out", out, "output folder");
   app.add_option("--set", sets, "override KEY=VALUE (repeatable)");
   CLI11_PARSE(app, argc, argv);

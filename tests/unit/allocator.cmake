@@ -3,4 +3,5 @@
 # baseline, perception fusion.
 roundup_gtest(test_allocator unit
   SOURCES unit/test_assignment.cpp unit/test_allocation.cpp unit/test_fusion.cpp
+    unit/test_auction.cpp
   LIBS roundup_allocator)

@@ -393,7 +393,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 89u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 93u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;
@@ -543,8 +543,8 @@ TEST(ScenarioError, GroupSizesMustSumToTheTargetCount) {
 TEST(ScenarioError, BadEnum) {
   EXPECT_EQ(parse_error("clock: fast\n"),
             "s.yaml: clock = 'fast': expected one of lockstep, realtime");
-  EXPECT_EQ(parse_error("method: auction\n"),
-            "s.yaml: method = 'auction': expected one of hungarian, greedy");
+  EXPECT_EQ(parse_error("method: bidding\n"),
+            "s.yaml: method = 'bidding': expected one of hungarian, greedy, auction");
   EXPECT_EQ(parse_error("target:\n  escape: scatter\n"),
             "s.yaml: target.escape = 'scatter': expected one of dispersed, formation, group");
   EXPECT_EQ(parse_error("mission:\n  on_capture: keep\n"),

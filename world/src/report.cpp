@@ -446,7 +446,32 @@ std::string summary_json(const RunRecord& r) {
                           {"ticks_with_claims", a.ticks_with_claims},
                           {"claims_received", a.claims_received},
                           {"digest_mismatch_ticks", a.digest_mismatch_ticks},
-                          {"slot_conflict_ticks", a.slot_conflict_ticks}};
+                          {"slot_conflict_ticks", a.slot_conflict_ticks},
+                          {"same_input_different_allocation", a.same_input_different_allocation},
+                          {"conflicts_detected", a.conflicts_detected},
+                          {"conflicts_resolved", a.conflicts_resolved}};
+  {
+    json changes = json::array();
+    for (const auto& c : a.changes)
+      changes.push_back({{"tick", c.tick},
+                         {"time", r6(static_cast<double>(c.tick) * r.params.time.dt)},
+                         {"kind", c.kind},
+                         {"periods_to_agree", c.periods >= 0 ? json(c.periods) : json(nullptr)}});
+    j["claim_agreement"]["changes"] = changes;
+  }
+  {
+    const OracleRecord& o = r.oracle;
+    json unscored = json::object();
+    for (const auto& [why, n] : o.unscored) unscored[why] = n;
+    j["oracle"] = {{"periods", o.periods},
+                   {"scored", o.scored},
+                   {"optimal", o.optimal},
+                   {"gap_mean", o.scored ? json(r6(o.gap_sum / static_cast<double>(o.scored))) : json(nullptr)},
+                   {"gap_max", o.scored ? json(r6(o.gap_max)) : json(nullptr)},
+                   {"unscored", unscored}};
+  }
+  if (r.params.method == Method::Auction)
+    j["auction"] = {{"bids", r.auction_bids}, {"bid_messages", a.claims_received}};
   j["uavs_lost"] = r.uavs_lost;
   j["uavs_removed"] = r.uavs_removed;
   for (const auto& [key, text] : r.extra) {

@@ -29,6 +29,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "roundup/allocator/allocation.hpp"
 #include "roundup/common/rng.hpp"
 #include "roundup/world/referee.hpp"
 #include "roundup/world/report.hpp"
@@ -328,9 +329,12 @@ struct World::Impl {
   };
   struct ClaimRec {
     uint64_t digest = 0;
+    uint64_t input = 0;
     int target = -1;
     int cluster = -1;
     int slot = -1;
+    int mode = 0;
+    double cost = 0;
   };
 
   Rng process;
@@ -355,6 +359,12 @@ struct World::Impl {
   std::vector<int> removed_ids;
   std::map<int64_t, std::map<int, ClaimRec>> claims;  ///< tick -> uav -> claim
   int64_t claims_received = 0;
+  std::map<int, uint64_t> auction_bids;       ///< per UAV, its latest count
+  // Ground truth per tick, for the oracle and the re-agreement metric.
+  std::map<int64_t, uint64_t> truth_groups;   ///< tick -> digest of the true clusters
+  std::map<int64_t, int> truth_mode;          ///< tick -> true escape mode
+  std::map<int, int> oracle_previous;         ///< uav -> target of its previous scored claim
+  OracleRecord oracle;
   std::vector<CaptureMark> captures;
   std::map<int, std::vector<Vec2>> obstacle_tracks;
 };
@@ -545,9 +555,75 @@ std::vector<SensorFrame> World::sense() {
 
 // --- one tick ---------------------------------------------------------------
 
+void World::score_allocation() {
+  Impl& im = *impl_;
+  // Ground truth of this tick: live mission UAVs and targets.
+  std::vector<allocator::PursuerState> ps;
+  std::vector<allocator::TargetTrack> ts;
+  for (const Body& b : bodies_) {
+    if (!b.alive || b.lost || b.landed) continue;
+    if (b.role == Role::Mission) {
+      const auto prev = im.oracle_previous.find(b.id);
+      ps.push_back(allocator::PursuerState{b.id, b.position, prev == im.oracle_previous.end() ? -1 : prev->second});
+    } else {
+      allocator::TargetTrack t;
+      t.id = b.id;
+      t.position = b.position;
+      t.velocity = b.speed * Vec2(std::cos(b.heading), std::sin(b.heading));
+      t.stamp_tick = tick_;
+      ts.push_back(t);
+    }
+  }
+  {
+    const auto groups = allocator::cluster_targets(ts, p_.allocation.r_form);
+    Fnv1a h;
+    for (const auto& g : groups) {
+      h.add(static_cast<int32_t>(g.size()));
+      for (int i : g) h.add(static_cast<int32_t>(ts[static_cast<std::size_t>(i)].id));
+    }
+    im.truth_groups[tick_] = h.value();
+    im.truth_mode[tick_] = static_cast<int>(allocator::classify(groups));
+  }
+  const auto claims_it = im.claims.find(tick_);
+  if (claims_it == im.claims.end() || ps.empty() || ts.empty()) return;
+  const auto& by_uav = claims_it->second;
+  for (const auto& p : ps)
+    if (!by_uav.count(p.id)) return;  // incomplete: not a period we can score
+  ++im.oracle.periods;
+  const allocator::SlotProblem truth =
+      allocator::build_slot_problem(ps, ts, tick_, p_.time.dt, p_.allocation, p_.arena);
+  std::vector<allocator::Pin> claimed;
+  for (const auto& p : ps) {
+    const Impl::ClaimRec& c = by_uav.at(p.id);
+    claimed.push_back(allocator::Pin{p.id, c.cluster, c.slot});
+  }
+  for (const auto& p : ps) {
+    const int t = by_uav.at(p.id).target;
+    if (t >= 0) im.oracle_previous[p.id] = t;
+  }
+  const allocator::Score sc = allocator::score_against(truth, claimed);
+  if (!sc.feasible) {
+    std::string kind = "slot not in the true layout";
+    if (sc.reason.find("two UAVs") != std::string::npos) kind = "two UAVs on one slot";
+    else if (sc.reason.find("without a slot") != std::string::npos) kind = "a UAV without a slot";
+    ++im.oracle.unscored[kind];
+    return;
+  }
+  double opt = 0;
+  const std::vector<int> col = allocator::solve_assignment(truth.cost);
+  for (std::size_t i = 0; i < col.size(); ++i)
+    if (col[i] >= 0) opt += truth.cost(static_cast<Eigen::Index>(i), col[i]);
+  const double gap = opt > 1e-9 ? std::max(0.0, sc.cost - opt) / opt : 0.0;
+  ++im.oracle.scored;
+  if (sc.cost <= opt + 1e-6) ++im.oracle.optimal;
+  im.oracle.gap_sum += gap;
+  im.oracle.gap_max = std::max(im.oracle.gap_max, gap);
+}
+
 void World::step(const std::map<int, Command>& cmds) {
   if (finished()) return;
   Impl& im = *impl_;
+  score_allocation();
   const double dt = p_.time.dt;
   const int64_t now = tick_ + 1;
   const double sigma = deg2rad(p_.noise.heading_sigma_deg);
@@ -841,7 +917,9 @@ void World::record_claim(const Claim& c) {
   Body& b = bodies_[it->second];
   if (b.role != Role::Mission) return;
   ++im.claims_received;
-  im.claims[c.tick][c.uav_id] = Impl::ClaimRec{c.allocation_digest, c.target_id, c.cluster, c.slot};
+  im.claims[c.tick][c.uav_id] = Impl::ClaimRec{c.allocation_digest, c.input_digest, c.target_id, c.cluster,
+                                                c.slot, c.escape_mode, c.cost};
+  if (p_.method == Method::Auction) im.auction_bids[c.uav_id] = std::max(im.auction_bids[c.uav_id], c.auction_bids);
 
   const auto last_tick = im.last_claim_tick.find(c.uav_id);
   if (last_tick != im.last_claim_tick.end() && c.tick < last_tick->second) return;  // out of order
@@ -913,6 +991,8 @@ RunRecord World::run_record() const {
   // before it (a UAV lost at tick L sends nothing for L).
   ClaimAgreement& ag = r.agreement;
   ag.claims_received = im.claims_received;
+  std::map<int64_t, bool> agreed_at;                       // tick -> agreed, in the true mode
+  std::map<int64_t, std::set<std::pair<int, int>>> contested;  // tick -> slots claimed twice or more
   for (const auto& [tick, by_uav] : im.claims) {
     ++ag.ticks_with_claims;
     std::vector<int> expected;
@@ -929,17 +1009,65 @@ RunRecord World::run_record() const {
     const uint64_t digest = by_uav.at(expected.front()).digest;
     bool same_digest = true;
     bool slot_conflict = false;
+    bool input_violation = false;
+    bool true_mode = true;
     std::set<std::pair<int, int>> slots;
+    std::map<uint64_t, uint64_t> allocation_of_input;
+    const auto tm = im.truth_mode.find(tick);
     for (int id : expected) {
       const Impl::ClaimRec& c = by_uav.at(id);
       same_digest = same_digest && c.digest == digest;
-      if (c.cluster >= 0 && c.slot >= 0 && !slots.insert({c.cluster, c.slot}).second)
+      if (c.cluster >= 0 && c.slot >= 0 && !slots.insert({c.cluster, c.slot}).second) {
         slot_conflict = true;
+        contested[tick].insert({c.cluster, c.slot});
+      }
+      const auto [it, fresh] = allocation_of_input.emplace(c.input, c.digest);
+      if (!fresh && it->second != c.digest) input_violation = true;
+      if (tm != im.truth_mode.end() && c.mode != tm->second) true_mode = false;
     }
     if (!same_digest) ++ag.digest_mismatch_ticks;
     if (slot_conflict) ++ag.slot_conflict_ticks;
+    if (input_violation) ++ag.same_input_different_allocation;
     if (same_digest && !slot_conflict) ++ag.ticks_agreed;
+    agreed_at[tick] = same_digest && !slot_conflict && true_mode;
   }
+  // Conflicts: each contested (tick, slot); resolved when that slot is not
+  // contested at the next tick that has claims.
+  for (auto it = contested.begin(); it != contested.end(); ++it) {
+    ag.conflicts_detected += static_cast<int64_t>(it->second.size());
+    const auto next_claims = im.claims.upper_bound(it->first);
+    if (next_claims == im.claims.end()) continue;
+    const auto next = contested.find(next_claims->first);
+    for (const auto& slot : it->second)
+      if (next == contested.end() || !next->second.count(slot)) ++ag.conflicts_resolved;
+  }
+  // Changes the allocation must follow, and the periods until it agreed again.
+  {
+    std::vector<std::pair<int64_t, std::string>> changes;
+    for (const auto& [id, t] : im.lost_tick) changes.emplace_back(t, "uav_lost");
+    uint64_t prev = 0;
+    bool first = true;
+    for (const auto& [tick, g] : im.truth_groups) {
+      if (!first && g != prev) changes.emplace_back(tick, "clusters_changed");
+      prev = g;
+      first = false;
+    }
+    std::sort(changes.begin(), changes.end());
+    const int64_t period = std::max(1, p_.allocation.period_ticks);
+    for (const auto& [t0, kind] : changes) {
+      ClaimAgreement::Change ch;
+      ch.tick = t0;
+      ch.kind = kind;
+      for (auto it = agreed_at.lower_bound(t0); it != agreed_at.end(); ++it)
+        if (it->second) {
+          ch.periods = (it->first - t0) / period;
+          break;
+        }
+      ag.changes.push_back(ch);
+    }
+  }
+  r.oracle = im.oracle;
+  for (const auto& [id, n] : im.auction_bids) r.auction_bids += n;
 
   r.uavs_lost = im.lost_ids;
   r.uavs_removed = im.removed_ids;

@@ -17,6 +17,7 @@
 
 #include "roundup/agent/control.hpp"
 #include "roundup/allocator/allocation.hpp"
+#include "roundup/allocator/auction.hpp"
 #include "roundup/allocator/fusion.hpp"
 #include "roundup/common/messages.hpp"
 #include "roundup/common/params.hpp"
@@ -28,6 +29,7 @@ struct DecisionInput {
   std::vector<int> live_ids;             ///< UAVs the world integrates at tick k
   std::vector<Perception> peer_perceptions;  ///< peers' latest (tick k-1 in lockstep)
   std::vector<Claim> peer_claims;            ///< peers' latest (tick k-1 in lockstep)
+  std::vector<Bid> peer_bids;                ///< method auction: peers' latest bids
 };
 
 struct DecisionOutput {
@@ -39,6 +41,13 @@ struct DecisionOutput {
   ControlTerms terms;
   bool safety_override = false;        ///< the safety layer replaced the law's command
   uint64_t input_digest = 0;
+  bool has_bid = false;                ///< method auction: publish `bid`
+  Bid bid;
+  /// Peers whose claim of the previous tick had this UAV's input digest but
+  /// another allocation digest: a determinism failure (expected 0).
+  std::vector<int> digest_disagreements;
+  /// Peers not heard this tick because they are beyond uav.comm_range.
+  int peers_out_of_range = 0;
 };
 
 class AgentCore {
@@ -53,7 +62,9 @@ class AgentCore {
 
  private:
   allocator::Allocation allocate(const std::vector<allocator::PursuerState>& pursuers,
-                                 const std::vector<allocator::TargetTrack>& tracks, int64_t tick) const;
+                                 const std::vector<allocator::TargetTrack>& tracks, int64_t tick,
+                                 const std::vector<Claim>& heard_claims, const std::vector<Bid>& heard_bids,
+                                 DecisionOutput& out);
   SensorFrame filter_own_position(const SensorFrame& raw);
   ControlInput control_input(const SensorFrame& frame,
                              const std::vector<allocator::PursuerState>& pursuers) const;
@@ -69,7 +80,20 @@ class AgentCore {
   std::deque<Vec2> desired_history_;  // for the optional Bezier smoothing
   std::optional<Vec2> own_estimate_;  // filtered own position
   double last_v_ = 0.0;               // m/s, its last commanded speed
+  allocator::AuctionBidder bidder_;   // method auction
+  std::optional<allocator::Allocation> last_held_;  // auction: the last allocation in which it held a slot
+  std::vector<Claim::SlotCost> candidates_;        // explain: its cost row of the last allocation
+  uint32_t conflicts_resolved_ = 0;                // of the last allocation
+  Vec2 frame_position_{0, 0};                       // own position at this tick
 };
+
+/// The conflict rule (DESIGN.md step 5, docs/design-notes.md): among the
+/// claims of the previous period (the UAV's own and the peers' it hears), a
+/// slot (cluster key, slot index) claimed by two or more UAVs goes to the
+/// claimant with the lowest claimed cost, ties to the lowest id. Returns
+/// one pin per contested slot, ordered by (cluster key, slot); every UAV
+/// that hears the same claims computes the same pins.
+std::vector<allocator::Pin> resolve_conflicts(const std::vector<Claim>& claims);
 
 /// Input digest: FNV-1a of the fused picture and of the pursuers' states.
 uint64_t input_digest(const allocator::FusedPicture& picture,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -84,12 +85,74 @@ std::vector<int> capacities(const std::vector<int>& cluster_sizes, int n_pursuer
 /// complete assignment exists.
 std::vector<int> solve_assignment(const Eigen::MatrixXd& cost);
 
-/// Method `hungarian`: clusters, capacities, ring slots around each
-/// cluster's predicted centre (lookahead seconds ahead), exact min-cost
-/// assignment with `hysteresis` metres added for leaving the previous target.
+/// One slot on a cluster's ring.
+struct Slot {
+  int cluster = 0;   ///< index into SlotProblem::frame.clusters
+  int index = 0;     ///< slot index on that ring (0 faces the swarm centroid)
+  Vec2 position{0, 0};
+};
+
+/// The problem every slot-based strategy (hungarian, auction, the oracle)
+/// solves, built from one picture: escape mode, clusters with capacities,
+/// their slots, and the cost (23) of every pursuer for every slot.
+struct SlotProblem {
+  Allocation frame;                      ///< mode and clusters; no assignments yet
+  std::vector<PursuerState> pursuers;    ///< ascending id (the cost rows)
+  std::vector<TargetTrack> targets;      ///< ascending id, predicted positions
+  std::vector<std::vector<int>> groups;  ///< per cluster: indices into targets
+  std::vector<Slot> slots;               ///< the cost columns, cluster by cluster
+  Eigen::MatrixXd cost;                  ///< pursuers x slots, metres
+  /// FNV-1a of the layout's identity (mode, each cluster's member ids and
+  /// capacity): equal on two UAVs when their slots mean the same thing,
+  /// whatever the slots' exact positions.
+  uint64_t layout_digest() const;
+  /// Column of the slot (cluster key, slot index), -1 when there is none.
+  int column(int cluster_key, int slot) const;
+  /// Row of pursuer `id`, -1 when it is not in the problem.
+  int row(int pursuer_id) const;
+};
+
+/// Clusters (15)-(16), capacities (25), slots on a ring around each
+/// cluster's centre predicted lookahead seconds ahead, and the costs (23):
+/// distance to the slot plus `hysteresis` metres for leaving the previous
+/// target.
+SlotProblem build_slot_problem(const std::vector<PursuerState>& pursuers,
+                               const std::vector<TargetTrack>& targets, int64_t now_tick,
+                               double dt, const AllocationParams& ap, const ArenaParams& arena);
+
+/// The allocation that gives row i of `problem` the column column_of_row[i]
+/// (-1 = unassigned). Each assignment's target is its cluster's member
+/// nearest to the slot.
+Allocation make_allocation(const SlotProblem& problem, const std::vector<int>& column_of_row);
+
+/// A pursuer held to one slot (the conflict rule of decision.cpp).
+struct Pin {
+  int pursuer_id = 0;
+  int cluster_key = -1;
+  int slot = -1;
+};
+
+/// Method `hungarian`: build_slot_problem, then the exact min-cost
+/// assignment (24)-(26). `pins` hold pursuers to slots: a pinned pursuer can
+/// take only its slot, and nobody else can take it. A pin whose pursuer or
+/// slot is not in the problem, or that repeats a pinned slot or pursuer, is
+/// ignored.
 Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
                               const std::vector<TargetTrack>& targets, int64_t now_tick,
-                              double dt, const AllocationParams& ap, const ArenaParams& arena);
+                              double dt, const AllocationParams& ap, const ArenaParams& arena,
+                              const std::vector<Pin>& pins = {});
+
+/// Cost of an allocation given as (pursuer id, cluster key, slot) triples on
+/// `truth` (the oracle's problem): the sum of truth.cost over the triples.
+/// Not scorable (nullopt-like: feasible = false) when a triple's slot is not
+/// in truth's layout, two triples share a slot, or a pursuer of truth has no
+/// slot while a slot is free. `reason` says which.
+struct Score {
+  bool feasible = false;
+  double cost = 0;       ///< metres, when feasible
+  std::string reason;    ///< when not feasible
+};
+Score score_against(const SlotProblem& truth, const std::vector<Pin>& claimed);
 
 /// Method `greedy` (the paper's "traditional" method): each pursuer takes its
 /// nearest target, no capacity, no coordination; its goal is the point at

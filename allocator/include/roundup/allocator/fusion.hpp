@@ -27,6 +27,7 @@ class FusedPicture {
   /// FNV-1a over every track (id, stamp, observer, position, velocity bits).
   uint64_t digest() const;
   bool empty() const { return tracks_.empty(); }
+  bool has(int target_id) const { return tracks_.count(target_id) > 0; }
 
  private:
   std::map<int, TargetTrack> tracks_;

@@ -15,6 +15,8 @@ msg::Perception to_msg(const Perception& p);
 Perception from_msg(const msg::Perception& m);
 msg::Claim to_msg(const Claim& c);
 Claim from_msg(const msg::Claim& m);
+msg::Bid to_msg(const Bid& b);
+Bid from_msg(const msg::Bid& m);
 msg::Event to_msg(const Event& e);
 Event from_msg(const msg::Event& m);
 msg::Status to_msg(const Status& s);

@@ -32,7 +32,7 @@ namespace roundup::dds {
 namespace fdds = eprosima::fastdds::dds;
 
 /// The topics of DESIGN.md ("Topics").
-enum class TopicKind { Scenario, Clock, Sensor, Command, State, Perception, Claim, Event, Status };
+enum class TopicKind { Scenario, Clock, Sensor, Command, State, Perception, Claim, Bid, Event, Status };
 
 /// "roundup/scenario", ...
 const char* topic_name(TopicKind k);

@@ -84,6 +84,39 @@ struct Claim {
   Vec2 slot_position{0, 0};
   double cost = 0;
   uint8_t escape_mode = 0;
+  /// Slot conflicts of the previous period this UAV resolved by the rule
+  /// (decision.cpp) in this allocation.
+  uint32_t conflicts_resolved = 0;
+  uint32_t auction_round = 0;   ///< method auction: rounds since its layout began
+  uint64_t auction_bids = 0;    ///< method auction: bids this UAV placed so far
+  /// Explain: the cost of every candidate slot for this UAV (the cost
+  /// matrix row it used), and why its target changed, if it did.
+  struct SlotCost {
+    int cluster = -1;
+    int slot = -1;
+    double cost = 0;
+  };
+  std::vector<SlotCost> candidates;
+  std::string change_reason;    ///< empty when the target did not change
+};
+
+/// One slot's price in an auction.
+struct SlotPrice {
+  int cluster_key = -1;
+  int slot = -1;
+  double price = 0;  ///< metres (the unit of the cost)
+};
+
+/// roundup/bid: one mission UAV's auction bid of one round (method auction).
+struct Bid {
+  int uav_id = 0;
+  int64_t tick = 0;
+  uint64_t layout = 0;      ///< digest of the slot layout the prices refer to
+  uint32_t round = 0;       ///< rounds since this layout's auction began
+  int cluster_key = -1;     ///< the slot it holds (-1 = none)
+  int slot = -1;
+  double price = 0;         ///< what it paid for it
+  std::vector<SlotPrice> prices;  ///< its view of every slot's price
 };
 
 struct TargetStatus {

@@ -10,7 +10,7 @@
 namespace roundup {
 
 enum class ClockMode { Lockstep, Realtime };
-enum class Method { Hungarian, Greedy };
+enum class Method { Hungarian = 0, Greedy = 1, Auction = 2 };
 enum class OnCapture { Hold, Land };
 enum class EscapeMode { Dispersed = 0, Formation = 1, Group = 2 };
 
@@ -49,6 +49,9 @@ struct UavParams {
   double radius = 1.0;          ///< m, body radius for collisions
   double sensing_range = 60.0;  ///< m, targets and UAVs
   double d_max = 20.0;          ///< m, obstacle sensing limit D_max of (14)
+  /// m, a mission UAV ignores the perception, claim and bid of a peer whose
+  /// reported position is farther than this; 0 = unlimited
+  double comm_range = 0.0;
 };
 
 struct TargetParams {
@@ -154,6 +157,9 @@ struct AllocationParams {
   /// centre (a sweep, so that somebody senses the targets).
   double search_radius = 50.0;  ///< m
   double search_rate = 0.15;    ///< rad/s
+  double auction_epsilon = 0.5; ///< m, method auction: minimum bid increment
+  int auction_max_rounds = 30;  ///< method auction: rounds without quiescence before epsilon doubles
+  double auction_release = 5.0; ///< m, method auction: a holder leaves its slot for one better by more than this
 };
 
 /// Process and transport settings (wall-clock, not simulation time).

@@ -60,6 +60,31 @@ struct ClaimAgreement {
   int64_t ticks_agreed = 0;
   int64_t digest_mismatch_ticks = 0;
   int64_t slot_conflict_ticks = 0;
+  /// Ticks where two UAVs had the same input digest but different allocations.
+  int64_t same_input_different_allocation = 0;
+  int64_t conflicts_detected = 0;   ///< (tick, slot) pairs claimed by two or more UAVs
+  int64_t conflicts_resolved = 0;   ///< of those, gone at the next tick with claims
+  /// A change the allocation must follow (a UAV lost or removed, the true
+  /// clusters of the targets changed), and how many allocation periods it
+  /// took until all live UAVs held one conflict-free allocation in the true
+  /// escape mode again (-1: not within the run).
+  struct Change {
+    int64_t tick = 0;
+    std::string kind;     ///< "uav_lost", "clusters_changed"
+    int64_t periods = -1;
+  };
+  std::vector<Change> changes;
+};
+
+/// The oracle (DESIGN.md "The allocation"): each period the world solves the
+/// allocation on ground truth and scores the UAVs' claimed slots on it.
+struct OracleRecord {
+  int64_t periods = 0;            ///< ticks with a complete set of claims and targets
+  int64_t scored = 0;             ///< of those, the claims were a complete, feasible slot assignment
+  int64_t optimal = 0;            ///< scored and within 1e-6 of the optimum
+  double gap_sum = 0;             ///< sum over scored periods of (cost - optimum) / optimum
+  double gap_max = 0;
+  std::map<std::string, int64_t> unscored;  ///< reason -> periods
 };
 
 struct RunRecord {
@@ -79,6 +104,8 @@ struct RunRecord {
   double min_clearance_uav_obstacle = kNone;  ///< m
   std::vector<UavStats> uavs;                 ///< ascending id
   ClaimAgreement agreement;
+  OracleRecord oracle;
+  uint64_t auction_bids = 0;      ///< method auction: bids placed by all UAVs
   std::vector<int> uavs_lost;
   std::vector<int> uavs_removed;
   std::vector<Body> bodies;                          ///< final state

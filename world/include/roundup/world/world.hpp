@@ -124,6 +124,9 @@ class World {
   void set_pose(int id, const Vec2& position, double heading);
 
  private:
+  /// The oracle for the claims of this tick, and the true clusters (the
+  /// start of step(), on the state the claims were decided on).
+  void score_allocation();
   // The implementation's state; see world.cpp.
   Params p_;
   int64_t tick_ = 0;

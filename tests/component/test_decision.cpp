@@ -87,6 +87,7 @@ struct MiniSwarm {
   std::map<int, Vec2> targets;  // fixed positions
   std::map<int, Perception> last_perception;
   std::map<int, Claim> last_claim;
+  std::map<int, Bid> last_bid;
   std::map<int, DecisionOutput> out;
   int64_t tick = 0;
 
@@ -107,6 +108,7 @@ struct MiniSwarm {
     std::sort(live_ids.begin(), live_ids.end());
     std::map<int, Perception> next_p;
     std::map<int, Claim> next_c;
+    std::map<int, Bid> next_b;
     for (int id : ids) {
       std::vector<Detection> tds, uds;
       for (const auto& [t, tp] : targets) tds.push_back(det(t, tp));
@@ -119,13 +121,17 @@ struct MiniSwarm {
         if (o != id) in.peer_perceptions.push_back(pe);
       for (const auto& [o, c] : last_claim)
         if (o != id) in.peer_claims.push_back(c);
+      for (const auto& [o, b] : last_bid)
+        if (o != id) in.peer_bids.push_back(b);
       out[id] = cores.at(id).step(in);
       next_p[id] = out[id].perception;
       next_c[id] = out[id].claim;
+      if (out[id].has_bid) next_b[id] = out[id].bid;
     }
     for (int id : ids) advance(pos[id], heading[id], out[id].command, p.time.dt);
     last_perception = std::move(next_p);
     last_claim = std::move(next_c);
+    last_bid = std::move(next_b);
     ++tick;
   }
 };
@@ -543,6 +549,194 @@ TEST(DecisionDegenerate, CoincidentPositionsStayFinite) {
     in.frame = f;
     in.live_ids = live(3, 1);
     expect_sane(c.step(in), p, "degenerate frame tick " + std::to_string(f.tick));
+  }
+}
+
+}  // namespace
+}  // namespace roundup::agent
+
+namespace roundup::agent {
+namespace {
+
+// ---------------------------------------------------------------------------
+// The conflict rule, comm range, auction and a target leaving its formation.
+
+Claim claim_on(int uav, int cluster, int slot, double cost) {
+  Claim c;
+  c.uav_id = uav;
+  c.cluster = cluster;
+  c.slot = slot;
+  c.cost = cost;
+  return c;
+}
+
+TEST(ConflictRule, LowestCostThenLowestIdKeepsTheSlotWhateverTheOrder) {
+  std::vector<Claim> claims{claim_on(4, 101, 0, 12.0), claim_on(2, 101, 0, 12.0), claim_on(7, 101, 0, 30.0),
+                            claim_on(5, 102, 1, 9.0),  claim_on(3, 102, 1, 8.0),  claim_on(1, 103, 2, 5.0),
+                            claim_on(6, -1, -1, 0.0),  claim_on(8, -1, -1, 0.0)};
+  const std::vector<allocator::Pin> expected{{2, 101, 0}, {3, 102, 1}};
+  for (int r = 0; r < 6; ++r) {
+    const auto pins = resolve_conflicts(claims);
+    ASSERT_EQ(pins.size(), expected.size());
+    for (std::size_t i = 0; i < pins.size(); ++i) {
+      EXPECT_EQ(pins[i].pursuer_id, expected[i].pursuer_id);
+      EXPECT_EQ(pins[i].cluster_key, expected[i].cluster_key);
+      EXPECT_EQ(pins[i].slot, expected[i].slot);
+    }
+    std::rotate(claims.begin(), claims.begin() + 1, claims.end());
+  }
+}
+
+// Two pursuers that did not hear each other both took slot s of target 101;
+// now they do. Both apply the rule to the same claims: the cheaper one keeps
+// s, the other takes another slot, and their allocations are the same.
+// Run once with each of the two as the cheaper one, so the result is the
+// rule's and not what the free optimum would have given anyway.
+TEST(ConflictRule, ContestedSlotIsSettledTheSameWayByBoth) {
+  for (const int winner : {1, 2}) {
+  SCOPED_TRACE("winner " + std::to_string(winner));
+  const int loser = 3 - winner;
+  Params p = params(3, 1);
+  const std::map<int, Vec2> pos{{1, Vec2(60, 100)}, {2, Vec2(62, 104)}, {3, Vec2(140, 100)}};
+  const Vec2 target(100, 100);
+  std::map<int, AgentCore> cores;
+  for (int id = 1; id <= 3; ++id) cores.emplace(id, AgentCore(id, p));
+  // Tick 0: everyone perceives; tick 1: first allocation from those perceptions.
+  std::map<int, DecisionOutput> out;
+  std::map<int, Perception> perceptions;
+  for (int id = 1; id <= 3; ++id) {
+    DecisionInput in;
+    in.frame = frame(id, 0, pos.at(id), 0.0, {det(101, target)});
+    in.live_ids = {1, 2, 3, 101};
+    out[id] = cores.at(id).step(in);
+    perceptions[id] = out[id].perception;
+  }
+  // Tick 1, forged previous claims: 1 and 2 both on slot 0 of 101 (2 cheaper).
+  const std::vector<Claim> forged{claim_on(1, 101, 0, winner == 1 ? 15.0 : 20.0),
+                                  claim_on(2, 101, 0, winner == 2 ? 15.0 : 20.0), claim_on(3, 101, 2, 25.0)};
+  std::map<int, Claim> result;
+  for (int id = 1; id <= 3; ++id) {
+    DecisionInput in;
+    in.frame = frame(id, 1, pos.at(id), 0.0, {det(101, target)});
+    in.live_ids = {1, 2, 3, 101};
+    for (const auto& [o, pe] : perceptions)
+      if (o != id) in.peer_perceptions.push_back(pe);
+    for (const Claim& c : forged)
+      if (c.uav_id != id) in.peer_claims.push_back(c);
+    // Its own previous claim is what it claimed itself: replace it by the forged one.
+    AgentCore& core = cores.at(id);
+    core.set_previous_claim_for_test(forged[static_cast<std::size_t>(id - 1)]);
+    result[id] = core.step(in).claim;
+  }
+  EXPECT_EQ(result[winner].cluster, 101);
+  EXPECT_EQ(result[winner].slot, 0);
+  EXPECT_NE(result[loser].slot, 0);
+  EXPECT_EQ(result[1].allocation_digest, result[2].allocation_digest);
+  EXPECT_EQ(result[1].allocation_digest, result[3].allocation_digest);
+  for (int id = 1; id <= 3; ++id) EXPECT_EQ(result[id].conflicts_resolved, 1u) << id;
+  std::set<int> slots{result[1].slot, result[2].slot, result[3].slot};
+  EXPECT_EQ(slots.size(), 3u);
+  }
+}
+
+TEST(CommRange, PeersBeyondRangeAreNotHeard) {
+  Params p = params(3, 1);
+  p.uav.comm_range = 50.0;
+  // 1 and 2 are 20 m apart; 3 is 150 m away from both.
+  MiniSwarm s(p, {Vec2(40, 100), Vec2(60, 100), Vec2(190, 100)}, {{101, Vec2(100, 100)}});
+  s.step();
+  s.step();
+  const auto count_in = [](const allocator::Allocation& a) { return a.assignments.size(); };
+  EXPECT_EQ(count_in(s.out[1].allocation), 2u);  // itself and 2
+  EXPECT_EQ(count_in(s.out[3].allocation), 1u);  // alone
+  EXPECT_EQ(s.out[1].peers_out_of_range, 1);
+  EXPECT_EQ(s.out[3].peers_out_of_range, 2);
+  // Unlimited range: everybody hears everybody.
+  p.uav.comm_range = 0.0;
+  MiniSwarm all(p, {Vec2(40, 100), Vec2(60, 100), Vec2(190, 100)}, {{101, Vec2(100, 100)}});
+  all.step();
+  all.step();
+  EXPECT_EQ(count_in(all.out[3].allocation), 3u);
+  EXPECT_EQ(all.out[3].peers_out_of_range, 0);
+}
+
+// Nine auction bidders on the lockstep bus, three still targets: the
+// auction settles conflict-free, every target gets k = 3, and the cost is
+// within n * epsilon (+ the release margin, costs drift as they fly) of the
+// exact optimum of the same picture.
+TEST(DecisionAuction, NineBiddersSettleNearTheOptimum) {
+  Params p = params(9, 3, Method::Auction);
+  std::vector<Vec2> starts;
+  Rng rng(5, 1);
+  for (int i = 0; i < 9; ++i) starts.emplace_back(rng.uniform(20, 180), rng.uniform(20, 180));
+  MiniSwarm s(p, starts, {{101, Vec2(50, 60)}, {102, Vec2(150, 60)}, {103, Vec2(100, 160)}});
+  bool settled = false;
+  int settled_at = -1;
+  for (int k = 0; k < 80 && !settled; ++k) {
+    s.step();
+    if (k < 2) continue;
+    std::set<std::pair<int, int>> slots;
+    std::map<int, int> per_target;
+    bool ok = true;
+    for (int id : s.ids) {
+      const Claim& c = s.out[id].claim;
+      ok = ok && c.slot >= 0 && slots.insert({c.cluster, c.slot}).second;
+      ++per_target[c.cluster];
+    }
+    for (const auto& [t, n] : per_target) ok = ok && t >= 0 && n == 3;
+    if (ok) {
+      settled = true;
+      settled_at = k;
+    }
+  }
+  ASSERT_TRUE(settled) << "no conflict-free auction within 80 ticks";
+  RecordProperty("auction_settled_at_tick", settled_at);
+  // Cost of the auction's slots against the optimum of the same problem.
+  const AgentCore& any = s.cores.at(1);
+  std::vector<allocator::PursuerState> ps;
+  for (int id : s.ids) ps.push_back(allocator::PursuerState{id, s.pos[id], s.out[id].claim.target_id});
+  const auto problem = allocator::build_slot_problem(ps, any.picture().tracks(), s.tick, p.time.dt,
+                                                     p.allocation, p.arena);
+  double auction = 0;
+  for (int id : s.ids) {
+    const Claim& c = s.out[id].claim;
+    auction += problem.cost(problem.row(id), problem.column(c.cluster, c.slot));
+  }
+  const auto col = allocator::solve_assignment(problem.cost);
+  double optimum = 0;
+  for (std::size_t i = 0; i < col.size(); ++i) optimum += problem.cost(static_cast<Eigen::Index>(i), col[i]);
+  EXPECT_LE(auction, optimum + 9 * (p.allocation.auction_epsilon + p.allocation.auction_release) + 1e-6);
+  EXPECT_GE(auction, optimum - 1e-6);
+}
+
+// A formation of three targets; at tick 20 target 103 breaks away (60 m).
+// The allocation follows within 3 periods (1 tick for the perceptions to
+// arrive, 1 to allocate, 1 of slack): every pursuer in group mode, and 103
+// with its own k = 3 pursuers.
+TEST(DecisionSplit, AllocationFollowsATargetLeavingItsFormationWithinThreePeriods) {
+  for (Method m : {Method::Hungarian, Method::Auction}) {
+    SCOPED_TRACE(to_string(m));
+    Params p = params(9, 3, m);
+    std::vector<Vec2> starts;
+    for (int i = 0; i < 9; ++i) starts.emplace_back(30 + 18 * i, 30);
+    MiniSwarm s(p, starts, {{101, Vec2(100, 120)}, {102, Vec2(108, 120)}, {103, Vec2(116, 120)}});
+    for (int k = 0; k < 20; ++k) s.step();
+    for (int id : s.ids) EXPECT_EQ(s.out[id].claim.escape_mode, static_cast<uint8_t>(EscapeMode::Formation));
+    s.targets[103] = Vec2(170, 120);
+    const int limit = m == Method::Hungarian ? 3 : 30;  // the auction also needs its rounds
+    int followed = -1;
+    for (int k = 1; k <= limit && followed < 0; ++k) {
+      s.step();
+      int on_103 = 0;
+      bool group = true;
+      for (int id : s.ids) {
+        group = group && s.out[id].claim.escape_mode == static_cast<uint8_t>(EscapeMode::Group);
+        on_103 += s.out[id].claim.cluster == 103 ? 1 : 0;
+      }
+      if (group && on_103 == 3) followed = k;
+    }
+    EXPECT_GE(followed, 1) << "the allocation did not follow within " << limit << " periods";
+    RecordProperty(std::string("periods_to_follow_") + to_string(m), followed);
   }
 }
 

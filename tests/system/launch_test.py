@@ -449,6 +449,43 @@ def case_realtime():
     run.check_ids(run.read_csv(), [1, 2, 3], [101])
 
 
+def case_realtime_limited_sensing():
+    """9 vs 3 on the realtime clock with 60 m -> 40 m sensing: no UAV sees every target
+    at the start, so the agents rely on fusion, yet they must end up agreeing."""
+    (d,) = pick_domains(ARGS.index)
+    run = Launch("realtime-limited", scenario("dispersed-free.yaml"), d,
+                 ["--clock", "realtime", "--set", "runtime.time_scale=2", "--set", "uav.sensing_range=40"],
+                 timeout=120).start()
+    run.wait()
+    run.check_cleanup()
+    run.expect_rc(0)
+    s = run.summary()
+    run.check_mission_ok(s)
+    ag = s.get("claim_agreement", {})
+    if not ag.get("ticks_checked"):
+        run.fail(f"expected ticks with every live UAV's claim, got {ag}")
+    if ag.get("rate") is None or ag["rate"] < 0.9 or ag.get("agreed_at_end", 0) < 10:
+        run.fail(f"expected the agents to agree (rate >= 0.9, the last >= 10 checked ticks agreed), got {ag}")
+    if ag.get("same_input_different_allocation") != 0:
+        run.fail(f"two UAVs with the same inputs computed different allocations: {ag}")
+
+
+def case_auction():
+    """method auction over DDS (bids on roundup/bid), the default scenario, lockstep."""
+    (d,) = pick_domains(ARGS.index)
+    run = Launch("auction", scenario("dispersed-mixed.yaml"), d, ["--method", "auction"], timeout=150).start()
+    run.wait()
+    run.check_cleanup()
+    run.expect_rc(0)
+    s = run.summary()
+    run.check_mission_ok(s)
+    au = s.get("auction", {})
+    if not au.get("bids") or au.get("bid_messages", 0) < 9 * 50:
+        run.fail(f"expected bids over roundup/bid from every UAV, got {au}")
+    if not s.get("oracle", {}).get("scored"):
+        run.fail(f"expected periods scored against the oracle, got {s.get('oracle')}")
+
+
 def case_equivalence():
     """roundup-sim and roundup-launch (lockstep) give the same run."""
     (d,) = pick_domains(ARGS.index)
@@ -603,6 +640,8 @@ def case_parallel():
 
 
 CASES = {
+    "realtime_limited_sensing": case_realtime_limited_sensing,
+    "auction": case_auction,
     "smoke": case_smoke,
     "default": case_default,
     "realtime": case_realtime,

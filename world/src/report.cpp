@@ -449,7 +449,8 @@ std::string summary_json(const RunRecord& r) {
                           {"slot_conflict_ticks", a.slot_conflict_ticks},
                           {"same_input_different_allocation", a.same_input_different_allocation},
                           {"conflicts_detected", a.conflicts_detected},
-                          {"conflicts_resolved", a.conflicts_resolved}};
+                          {"conflicts_resolved", a.conflicts_resolved},
+                          {"agreed_at_end", a.agreed_at_end}};
   {
     json changes = json::array();
     for (const auto& c : a.changes)

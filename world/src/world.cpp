@@ -1029,6 +1029,7 @@ RunRecord World::run_record() const {
     if (slot_conflict) ++ag.slot_conflict_ticks;
     if (input_violation) ++ag.same_input_different_allocation;
     if (same_digest && !slot_conflict) ++ag.ticks_agreed;
+    ag.agreed_at_end = (same_digest && !slot_conflict) ? ag.agreed_at_end + 1 : 0;
     agreed_at[tick] = same_digest && !slot_conflict && true_mode;
   }
   // Conflicts: each contested (tick, slot); resolved when that slot is not

@@ -59,6 +59,8 @@ class AgentCore {
   int id() const { return id_; }
   const allocator::Allocation& allocation() const { return allocation_; }
   const allocator::FusedPicture& picture() const { return picture_; }
+  /// Tests only: what it claimed at the previous tick (hysteresis, conflict rule).
+  void set_previous_claim_for_test(const Claim& c) { own_previous_claim_ = c; }
 
  private:
   allocator::Allocation allocate(const std::vector<allocator::PursuerState>& pursuers,

@@ -64,6 +64,7 @@ struct ClaimAgreement {
   int64_t same_input_different_allocation = 0;
   int64_t conflicts_detected = 0;   ///< (tick, slot) pairs claimed by two or more UAVs
   int64_t conflicts_resolved = 0;   ///< of those, gone at the next tick with claims
+  int64_t agreed_at_end = 0;        ///< checked ticks at the end of the run that all agreed, in a row
   /// A change the allocation must follow (a UAV lost or removed, the true
   /// clusters of the targets changed), and how many allocation periods it
   /// took until all live UAVs held one conflict-free allocation in the true

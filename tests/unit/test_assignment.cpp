@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../bench/bench_inputs.hpp"
 #include "roundup/allocator/allocation.hpp"
 #include "roundup/common/rng.hpp"
 
@@ -256,6 +257,30 @@ TEST(Assignment, MatchesMinCostFlowOn60x60) {
   }
   EXPECT_FALSE(std::isfinite(min_cost_flow(c)));
   EXPECT_THROW(solve_assignment(c), std::runtime_error);
+}
+
+// The exact matrices of roundup-bench-assignment (tests/bench): 9x9 against
+// the brute force, the others against the min-cost flow above. 1000x1000 is
+// too big for the flow here (~20 s): it gets only the necessary 2-swap
+// condition, not an independent optimum.
+TEST(Assignment, BenchmarkInputsMatchBruteForceAndMinCostFlow) {
+  {
+    const Eigen::MatrixXd c = bench::benchmark_matrix(9, 9);
+    EXPECT_NEAR(checked_cost(c, solve_assignment(c)), brute_force_min_cost(c), 1e-9);
+  }
+  for (const auto& [r, k] : std::vector<std::pair<int, int>>{{30, 30}, {100, 100}, {9, 30}, {100, 300}, {300, 300}}) {
+    const Eigen::MatrixXd c = bench::benchmark_matrix(r, k);
+    EXPECT_NEAR(checked_cost(c, solve_assignment(c)), min_cost_flow(c), 1e-7) << r << "x" << k;
+  }
+  const Eigen::MatrixXd c = bench::benchmark_matrix(1000, 1000);
+  const auto a = solve_assignment(c);
+  checked_cost(c, a);
+  for (int i = 0; i < 1000; ++i)
+    for (int k = i + 1; k < 1000; ++k) {
+      const int ai = a[static_cast<std::size_t>(i)];
+      const int ak = a[static_cast<std::size_t>(k)];
+      ASSERT_LE(c(i, ai) + c(k, ak), c(i, ak) + c(k, ai) + 1e-9) << i << " " << k;
+    }
 }
 
 TEST(Assignment, Large300BeatsRandomPermutationsAndIsTwoSwapOptimal) {

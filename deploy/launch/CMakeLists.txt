@@ -18,3 +18,14 @@ roundup_warnings(roundup_sim_lib)
 add_executable(roundup-sim sim_main.cpp)
 target_link_libraries(roundup-sim PRIVATE roundup_sim_lib roundup_common CLI11::CLI11)
 roundup_warnings(roundup-sim)
+
+# roundup-experiment: the study (scenarios x variants x methods x seeds) on threads.
+add_library(roundup_experiment_lib STATIC experiment.cpp)
+target_include_directories(roundup_experiment_lib PUBLIC .)
+target_link_libraries(roundup_experiment_lib PUBLIC roundup_sim_lib roundup_common
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+roundup_warnings(roundup_experiment_lib)
+
+add_executable(roundup-experiment experiment_main.cpp)
+target_link_libraries(roundup-experiment PRIVATE roundup_experiment_lib CLI11::CLI11)
+roundup_warnings(roundup-experiment)

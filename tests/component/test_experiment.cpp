@@ -1,0 +1,121 @@
+// roundup-experiment's parts: the Wilson interval against published values,
+// the table on a hand-made matrix of runs, and a tiny real experiment (two
+// scenarios x two methods x three seeds) whose rows do not depend on the
+// number of threads.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "experiment.hpp"
+
+namespace roundup::launch {
+namespace {
+
+TEST(Wilson, MatchesReferenceValues) {
+  // Reference values (z = 1.96): Newcombe (1998), and 0/100 -> [0, 3.70 %].
+  Interval i = wilson(0, 100);
+  EXPECT_NEAR(i.lo, 0.0, 1e-12);
+  EXPECT_NEAR(i.hi, 0.0370, 5e-4);
+  i = wilson(50, 100);
+  EXPECT_NEAR(i.lo, 0.4038, 5e-4);
+  EXPECT_NEAR(i.hi, 0.5962, 5e-4);
+  i = wilson(81, 263);  // Newcombe's example 1: 0.2553 .. 0.3662
+  EXPECT_NEAR(i.lo, 0.2553, 5e-4);
+  EXPECT_NEAR(i.hi, 0.3662, 5e-4);
+  i = wilson(100, 100);
+  EXPECT_NEAR(i.lo, 0.9630, 5e-4);
+  EXPECT_NEAR(i.hi, 1.0, 1e-12);
+  i = wilson(0, 0);
+  EXPECT_EQ(i.lo, 0.0);
+  EXPECT_EQ(i.hi, 1.0);
+}
+
+RunRow row(const std::string& scenario, const std::string& method, bool ok, double t, int collisions) {
+  RunRow r;
+  r.scenario = scenario;
+  r.variant = "default";
+  r.method = method;
+  r.success = ok;
+  if (ok) r.time_to_roundup = t;
+  r.collisions = collisions;
+  r.switches = 4;
+  r.path_length = 100;
+  r.smoothness = 2;
+  r.clearance_uav = t / 10;
+  r.agreement = 1.0;
+  r.oracle_gap = 0.01;
+  return r;
+}
+
+TEST(ExperimentTable, OneRowPerCellWithRateIntervalAndTimes) {
+  const std::vector<RunRow> rows{row("a", "hungarian", true, 10, 0), row("a", "hungarian", true, 20, 0),
+                                 row("a", "hungarian", false, 0, 1), row("a", "greedy", false, 0, 0),
+                                 row("b", "hungarian", true, 12, 0)};
+  const std::string t = markdown_table(rows);
+  // Header, separator and three cells, in first-seen order.
+  EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 5);
+  EXPECT_NE(t.find("| a | hungarian | 3 | 66.7 % | 20.8–93.9 % | 15.0 ± 7.1 | 1 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| a | greedy | 1 | 0.0 % | 0.0–79.3 % | – | 0 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| b | hungarian | 1 | 100.0 % |"), std::string::npos) << t;
+  EXPECT_LT(t.find("| a | greedy"), t.find("| b | hungarian"));
+  EXPECT_NE(t.find("1.00 %"), std::string::npos);  // the oracle gap column
+  EXPECT_EQ(t.find("variant"), std::string::npos);  // only the default variant: no column
+}
+
+TEST(ExperimentTable, CsvRowsQuoteTheFailure) {
+  RunRow r = row("a", "greedy", false, 0, 0);
+  r.failure = "t_max reached: \"101\" free";
+  const std::string line = csv_line(r);
+  EXPECT_EQ(line.substr(0, 17), "a,default,greedy,");
+  EXPECT_NE(line.find(",\"t_max reached: '101' free\""), std::string::npos) << line;
+  const std::string header = csv_header();
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(line.begin(), line.end(), ','));
+}
+
+TEST(Experiment, TinyMatrixIsTheSameOnOneAndTwoThreads) {
+  ExperimentSpec spec;
+  spec.scenarios = {std::string(ROUNDUP_SCENARIO_DIR) + "/smoke.yaml",
+                    std::string(ROUNDUP_SCENARIO_DIR) + "/formation-free.yaml"};
+  spec.methods = {"hungarian", "greedy"};
+  spec.variants = {Variant{}, Variant{"slow-targets", {"target.v_max=5"}}};
+  spec.seeds = 3;
+  spec.jobs = 1;
+  int calls = 0;
+  const auto one = run_experiment(spec, [&](int done, int total) {
+    ++calls;
+    EXPECT_EQ(total, 24);
+    EXPECT_EQ(done, calls);
+  });
+  spec.jobs = 2;
+  const auto two = run_experiment(spec);
+  ASSERT_EQ(one.size(), 24u);
+  ASSERT_EQ(two.size(), 24u);
+  EXPECT_EQ(calls, 24);
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    RunRow a = one[i], b = two[i];
+    a.wall_s = b.wall_s = 0;
+    EXPECT_EQ(csv_line(a), csv_line(b)) << i;
+  }
+  EXPECT_EQ(one[0].scenario, "smoke");
+  EXPECT_EQ(one[3].method, "greedy");
+  EXPECT_EQ(one[6].variant, "slow-targets");
+  EXPECT_EQ(one[0].seed, 1u);
+  EXPECT_EQ(one[2].seed, 3u);
+  const std::string t = markdown_table(one);
+  EXPECT_NE(t.find("| smoke | slow-targets | greedy | 3 |"), std::string::npos) << t;
+}
+
+TEST(Experiment, ABadOverrideFailsBeforeAnyRun) {
+  ExperimentSpec spec;
+  spec.scenarios = {std::string(ROUNDUP_SCENARIO_DIR) + "/smoke.yaml"};
+  spec.variants = {Variant{"bad", {"uav.v_mx=3"}}};
+  spec.seeds = 2;
+  int calls = 0;
+  EXPECT_THROW(run_experiment(spec, [&](int, int) { ++calls; }), std::exception);
+  EXPECT_EQ(calls, 0);
+}
+
+}  // namespace
+}  // namespace roundup::launch

@@ -368,7 +368,7 @@ int launch(const LaunchOptions& opt) {
     if (summary.contains("collisions")) std::cout << "  collisions: " << summary["collisions"].dump() << "\n";
     if (summary.contains("min_clearance")) std::cout << "  min clearance (m): " << summary["min_clearance"].dump() << "\n";
     if (summary.contains("capture_time")) std::cout << "  capture time per target (s): " << summary["capture_time"].dump() << "\n";
-    std::cout << "  outputs: " << out_dir << "/{summary.json,trajectories.csv,events.ndjson,trajectories.svg}\n";
+    std::cout << "  outputs: " << out_dir << "/{summary.json,trajectories.csv,events.ndjson,trajectories.svg,snapshots.svg}\n";
   } else {
     std::cout << "mission FAILED: no summary was written (see " << world.log << ")\n";
   }

@@ -3,6 +3,8 @@
 // smoke scenario succeeds, a run is reproducible, and the output folder has
 // what a user opens after a run.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <filesystem>
@@ -76,7 +78,8 @@ TEST(SimRunner, SmokeSucceedsAndWritesTheOutputs) {
   EXPECT_DOUBLE_EQ(j.at("claim_agreement").at("rate").get<double>(), 1.0) << j.at("claim_agreement").dump();
   ASSERT_TRUE(j.at("capture_time").contains("101")) << j.at("capture_time").dump();
 
-  for (const char* f : {"summary.json", "trajectories.csv", "obstacles.csv", "events.ndjson", "trajectories.svg"}) {
+  for (const char* f : {"summary.json", "trajectories.csv", "obstacles.csv", "events.ndjson", "trajectories.svg",
+                        "snapshots.svg"}) {
     const fs::path fp = out.path() / f;
     ASSERT_TRUE(fs::exists(fp)) << fp << " missing";
     EXPECT_GT(fs::file_size(fp), 0u) << fp << " is empty";
@@ -97,6 +100,49 @@ TEST(SimRunner, SmokeSucceedsAndWritesTheOutputs) {
   const std::string events = slurp(out.path() / "events.ndjson");
   EXPECT_NE(events.find("\"capture\""), std::string::npos) << events;
   EXPECT_NE(events.find("\"mission_end\""), std::string::npos) << events;
+}
+
+// The figures of a run with obstacles of both kinds: every panel has an
+// element for every UAV (its path and pose), every obstacle and every capture
+// so far. Counted by the SVG classes report.cpp writes.
+TEST(SimRunner, FiguresHaveEveryUavObstacleAndCapture) {
+  const Params p = load_scenario(scenario("formation-mixed.yaml"));
+  TempDir out("fig");
+  const SimResult r = run_in_process(p, out.path().string());
+  ASSERT_TRUE(r.success) << r.summary_json;
+  const auto count = [](const std::string& text, const std::string& what) {
+    long n = 0;
+    for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
+    return n;
+  };
+  const int uavs = p.uav.count, targets = p.target.count;
+  const int obstacles = p.obstacles.static_count + p.obstacles.dynamic_count;
+  const std::string traj = slurp(out.path() / "trajectories.svg");
+  const long panels = count(traj, "<g class=\"panel\">");
+  EXPECT_EQ(panels, 2);
+  EXPECT_EQ(count(traj, "class=\"path mission\""), panels * uavs);
+  EXPECT_EQ(count(traj, "class=\"path target\""), panels * targets);
+  EXPECT_EQ(count(traj, "class=\"final mission\""), panels * uavs);
+  EXPECT_EQ(count(traj, "class=\"obstacle "), panels * obstacles);
+  EXPECT_EQ(count(traj, "class=\"capture\""), panels * targets);  // all captured (hold)
+
+  const std::string snaps = slurp(out.path() / "snapshots.svg");
+  EXPECT_EQ(count(snaps, "<g class=\"panel\">"), 5);
+  EXPECT_EQ(count(snaps, "class=\"final mission\""), 5 * uavs);
+  EXPECT_EQ(count(snaps, "class=\"final target\""), 5 * targets);
+  EXPECT_EQ(count(snaps, "class=\"obstacle "), 5 * obstacles);
+  // A capture star appears only once the capture happened: none in the first
+  // fifth of the run, all of them in the last panel.
+  const auto j = nlohmann::json::parse(r.summary_json);
+  double first = 1e9;
+  for (const auto& [id, t] : j.at("capture_time").items()) first = std::min(first, t.get<double>());
+  EXPECT_GT(first, j.at("sim_time").get<double>() / 5) << "the test assumes no capture in the first panel";
+  const auto last_panel = snaps.rfind("<g class=\"panel\">");
+  EXPECT_EQ(count(snaps.substr(last_panel), "class=\"capture\""), targets);
+  EXPECT_EQ(count(snaps.substr(0, snaps.find("<g class=\"panel\">", snaps.find("<g class=\"panel\">") + 1)),
+                  "class=\"capture\""),
+            0);
+  EXPECT_NE(snaps.find("t = " + std::string("3.1 s")), std::string::npos) << "fifths of a 15.7 s run";
 }
 
 TEST(SimRunner, TwoRunsAreIdentical) {

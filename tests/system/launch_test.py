@@ -36,7 +36,7 @@ WALL_CLOCK_KEYS = ("wall_time_s", "discovery_s", "ticks_per_second", "world_comp
 
 CSV_HEADER = "tick,time,id,role,x,y,heading,v,assigned_target"
 OUTPUT_FILES = ("scenario.yaml", "summary.json", "trajectories.csv", "obstacles.csv", "events.ndjson",
-                "trajectories.svg")
+                "trajectories.svg", "snapshots.svg")
 DOMAIN_LO, DOMAIN_HI = 20, 220
 
 ARGS = None

@@ -129,6 +129,11 @@ std::string events_ndjson(const RunRecord& r);
 /// The figure in the main paper's style: (a) the roundup process, (b) its
 /// Bezier-smoothed paths, side by side.
 std::string trajectories_svg(const RunRecord& r);
+/// The paper's snapshot series (Figures 12-13): one panel per time (s), each
+/// the run as it stood then (paths so far, poses, obstacles, captures).
+std::string snapshots_svg(const RunRecord& r, const std::vector<double>& times);
+/// 6, 12, 18, 24, 30 s, or fifths of a shorter run.
+std::vector<double> snapshot_times(const RunRecord& r);
 /// Writes the files above into `dir` (created if needed); throws
 /// std::runtime_error naming the file that could not be written.
 void write_run_outputs(const RunRecord& r, const std::string& dir);

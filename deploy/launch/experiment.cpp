@@ -168,6 +168,66 @@ std::string markdown_table(const std::vector<RunRow>& rows) {
   return s.str();
 }
 
+std::string success_chart_svg(const std::vector<RunRow>& rows, const std::string& title) {
+  std::vector<std::string> cells, methods;
+  std::map<std::pair<std::string, std::string>, std::pair<long, long>> ok_n;  // (cell, method) -> (ok, n)
+  for (const RunRow& r : rows) {
+    const std::string cell = r.variant == "default" ? r.scenario : r.scenario + " / " + r.variant;
+    if (std::find(cells.begin(), cells.end(), cell) == cells.end()) cells.push_back(cell);
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+    auto& c = ok_n[{cell, r.method}];
+    c.first += r.success ? 1 : 0;
+    ++c.second;
+  }
+  const char* colours[] = {"#1f77b4", "#ff7f0e", "#7f7f7f", "#2ca02c", "#9467bd", "#8c564b"};
+  const double bar = 12, inner = 4, outer = 18, left = 60, top = 56, plot_h = 260, bottom = 150;
+  const double group_w = static_cast<double>(methods.size()) * (bar + inner) - inner;
+  const double width = left + static_cast<double>(cells.size()) * (group_w + outer) + 20;
+  const double height = top + plot_h + bottom;
+  const auto y = [&](double frac) { return top + plot_h * (1.0 - frac); };
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\""
+    << fmt(width, 0) << "\" height=\"" << fmt(height, 0) << "\" viewBox=\"0 0 " << fmt(width, 0) << ' '
+    << fmt(height, 0) << "\" font-family=\"Helvetica, Arial, sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
+  o << "<text x=\"" << fmt(width / 2, 1) << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" << title << "</text>\n";
+  for (int pct = 0; pct <= 100; pct += 20) {
+    o << "<line x1=\"" << left << "\" x2=\"" << fmt(width - 20, 1) << "\" y1=\"" << fmt(y(pct / 100.0), 1) << "\" y2=\""
+      << fmt(y(pct / 100.0), 1) << "\" stroke=\"" << (pct ? "#e5e5e5" : "#000") << "\"/>\n";
+    o << "<text x=\"" << left - 6 << "\" y=\"" << fmt(y(pct / 100.0) + 4, 1) << "\" text-anchor=\"end\" font-size=\"10\">"
+      << pct << " %</text>\n";
+  }
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const double x0 = left + 10 + static_cast<double>(c) * (group_w + outer);
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const auto it = ok_n.find({cells[c], methods[m]});
+      if (it == ok_n.end()) continue;
+      const auto [ok, n] = it->second;
+      const double rate = static_cast<double>(ok) / static_cast<double>(n);
+      const Interval ci = wilson(ok, n);
+      const double x = x0 + static_cast<double>(m) * (bar + inner);
+      o << "<rect class=\"bar\" data-cell=\"" << cells[c] << "\" data-method=\"" << methods[m] << "\" x=\""
+        << fmt(x, 1) << "\" y=\"" << fmt(y(rate), 1) << "\" width=\"" << bar << "\" height=\""
+        << fmt(plot_h * rate, 1) << "\" fill=\"" << colours[m % 6] << "\"><title>" << cells[c] << ", "
+        << methods[m] << ": " << ok << "/" << n << "</title></rect>\n";
+      o << "<path class=\"ci\" d=\"M" << fmt(x + bar / 2, 1) << ',' << fmt(y(ci.lo), 1) << " V" << fmt(y(ci.hi), 1)
+        << " M" << fmt(x + 2, 1) << ',' << fmt(y(ci.hi), 1) << " H" << fmt(x + bar - 2, 1) << " M" << fmt(x + 2, 1) << ','
+        << fmt(y(ci.lo), 1) << " H" << fmt(x + bar - 2, 1) << "\" stroke=\"#000\" stroke-width=\"1\" fill=\"none\"/>\n";
+    }
+    const double cx = x0 + group_w / 2, cy = top + plot_h + 10;
+    o << "<text x=\"" << fmt(cx, 1) << "\" y=\"" << fmt(cy, 1) << "\" font-size=\"10\" text-anchor=\"end\" transform=\"rotate(-45 "
+      << fmt(cx, 1) << ' ' << fmt(cy, 1) << ")\">" << cells[c] << "</text>\n";
+  }
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const double x = left + static_cast<double>(m) * 120, yy = height - 18;
+    o << "<rect x=\"" << fmt(x, 1) << "\" y=\"" << fmt(yy - 10, 1) << "\" width=\"12\" height=\"12\" fill=\"" << colours[m % 6]
+      << "\"/><text x=\"" << fmt(x + 18, 1) << "\" y=\"" << fmt(yy, 1) << "\" font-size=\"12\">" << methods[m] << "</text>\n";
+  }
+  o << "<text x=\"" << fmt(left + static_cast<double>(methods.size()) * 120, 1) << "\" y=\"" << fmt(height - 8, 1)
+    << "\" font-size=\"11\" fill=\"#444\">whiskers: Wilson 95 % interval</text>\n";
+  o << "</svg>\n";
+  return o.str();
+}
+
 std::vector<RunRow> run_experiment(const ExperimentSpec& spec, const std::function<void(int, int)>& progress) {
   struct Job {
     std::string path, scenario, method;

@@ -66,6 +66,10 @@ std::string csv_line(const RunRow& r);
 /// run, path length, smoothness, minimum clearances, agreement, oracle gap.
 std::string markdown_table(const std::vector<RunRow>& rows);
 
+/// Bar chart (SVG) of the success rate with its Wilson 95 % interval: one
+/// group of bars per scenario (and variant), one bar per method.
+std::string success_chart_svg(const std::vector<RunRow>& rows, const std::string& title);
+
 /// Runs everything; `progress(done, total)` is called after each run (from
 /// the worker threads, serialised). Rows come back in spec order.
 std::vector<RunRow> run_experiment(const ExperimentSpec& spec,

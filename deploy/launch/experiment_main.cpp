@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", spec.jobs, "worker threads")->check(CLI::Range(1, 256))->capture_default_str();
   app.add_option("--set", spec.sets, "override KEY=VALUE for every run (repeatable)");
   app.add_option("--variant", variants,
-                 "NAME:KEY=VALUE[,KEY=VALUE...] - a row group with these overrides (repeatable); "
+                 "NAME:KEY=VALUE[;KEY=VALUE...] - a row group with these overrides (repeatable); "
                  "without any, one variant 'default'");
   CLI11_PARSE(app, argc, argv);
 
@@ -71,10 +71,10 @@ int main(int argc, char** argv) {
     for (const auto& v : variants) {
       const auto colon = v.find(':');
       if (colon == std::string::npos || colon == 0) {
-        std::cerr << "roundup-experiment: error: --variant '" << v << "': expected NAME:KEY=VALUE[,KEY=VALUE...]\n";
+        std::cerr << "roundup-experiment: error: --variant '" << v << "': expected NAME:KEY=VALUE[;KEY=VALUE...]\n";
         return 2;
       }
-      spec.variants.push_back(Variant{v.substr(0, colon), split(v.substr(colon + 1), ',')});
+      spec.variants.push_back(Variant{v.substr(0, colon), split(v.substr(colon + 1), ';')});
     }
   }
   const int total = static_cast<int>(spec.scenarios.size() * spec.variants.size() * spec.methods.size()) * spec.seeds;
@@ -132,9 +132,13 @@ int main(int argc, char** argv) {
        << "optimality gap against the world's exact allocation on ground truth.\n\n";
     md << table;
   }
+  {
+    std::ofstream svg(fs::path(out) / "success.svg");
+    svg << success_chart_svg(rows, "Success rate by scenario and method (" + std::to_string(spec.seeds) + " seeds)");
+  }
   std::cout << table;
   std::cerr << "roundup-experiment: " << rows.size() << " runs in " << static_cast<int>(wall) << " s; wrote "
-            << (fs::path(out) / "results.csv").string() << " and " << (fs::path(out) / "results.md").string()
+            << (fs::path(out) / "results.csv").string() << ", results.md and success.svg"
             << "\n";
   return 0;
 }

@@ -64,6 +64,24 @@ TEST(ExperimentTable, OneRowPerCellWithRateIntervalAndTimes) {
   EXPECT_EQ(t.find("variant"), std::string::npos);  // only the default variant: no column
 }
 
+TEST(ExperimentChart, OneBarPerCellAndMethodWithItsInterval) {
+  const std::vector<RunRow> rows{row("a", "hungarian", true, 10, 0), row("a", "hungarian", false, 0, 0),
+                                 row("a", "greedy", false, 0, 0), row("b", "hungarian", true, 12, 0),
+                                 row("b", "greedy", true, 12, 0)};
+  const std::string svg = success_chart_svg(rows, "t");
+  const auto count = [&](const std::string& what) {
+    long n = 0;
+    for (auto p = svg.find(what); p != std::string::npos; p = svg.find(what, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("class=\"bar\""), 4);
+  EXPECT_EQ(count("class=\"ci\""), 4);
+  EXPECT_NE(svg.find("<title>a, hungarian: 1/2</title>"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("<title>b, greedy: 1/1</title>"), std::string::npos);
+  // 0 % is a bar of height 0 at the axis, still with its interval.
+  EXPECT_NE(svg.find("data-cell=\"a\" data-method=\"greedy\""), std::string::npos);
+}
+
 TEST(ExperimentTable, CsvRowsQuoteTheFailure) {
   RunRow r = row("a", "greedy", false, 0, 0);
   r.failure = "t_max reached: \"101\" free";

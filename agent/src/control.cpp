@@ -295,7 +295,7 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
     // redraw their velocity, targets dodge): their clearance shrinks by a
     // bound that grows with the look-ahead time.
     for (const auto& o : in.obstacles) {
-      const double unsure = o.velocity.squaredNorm() > 0 ? kUnsureSpeed * t : 0.0;
+      const double unsure = o.velocity.squaredNorm() > 0 ? cp.obstacle_unsure * t : 0.0;
       worst = std::min(worst, (x - (o.position + o.velocity * t)).norm() - o.radius - up.radius - unsure);
     }
     for (const auto& n : in.uavs)
@@ -306,6 +306,25 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
     // counts the contact): they are no collision, so they are not ranked
     // here (doing so froze UAVs in corners); the law's wall term and braking
     // cap keep UAVs off them.
+  }
+  return worst;
+}
+
+// A hovering unicycle cannot turn (|omega| <= v / r_min): once a moving
+// obstacle comes so close that both of its turning circles cross the
+// obstacle's path, it can only wait to be hit. So hovering must stay clear of
+// the dynamic obstacles for longer than the roll-out: `hover_horizon`.
+double hover_clearance(const ControlInput& in, const ControlParams& cp, const UavParams& up) {
+  const double dt = 0.1;
+  const int steps = std::max(1, static_cast<int>(std::ceil(cp.hover_horizon / dt)));
+  double worst = INFINITY;
+  for (const auto& o : in.obstacles) {
+    if (o.velocity.squaredNorm() <= 0) continue;  // static: hovering keeps its distance
+    for (int s = 1; s <= steps; ++s) {
+      const double t = s * dt;
+      worst = std::min(worst, (in.position - (o.position + o.velocity * t)).norm() - o.radius - up.radius -
+                                  cp.obstacle_unsure * t);
+    }
   }
   return worst;
 }
@@ -381,8 +400,12 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // The one-step rule (step_slack) is a hard constraint on every command,
   // the nominal one included; the roll-out margin ranks the others.
   constexpr double kSlackTol = -1e-9;
-  if (step_slack(in, cmd.v, cp, up, arena) >= kSlackTol &&
-      rollout_clearance(in, cmd.v, cmd.omega, cp, up, arena) >= cp.safety_margin)
+  const auto clearance = [&](double v, double w) {
+    double c = rollout_clearance(in, v, w, cp, up, arena);
+    if (v <= 0.0 && cp.hover_horizon > cp.safety_horizon) c = std::min(c, hover_clearance(in, cp, up));
+    return c;
+  };
+  if (step_slack(in, cmd.v, cp, up, arena) >= kSlackTol && clearance(cmd.v, cmd.omega) >= cp.safety_margin)
     return cmd;
   // Two tiers: commands that keep the full margin; if there is none (the
   // UAV is already inside it), commands that keep a quarter of it, so that
@@ -411,7 +434,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       // The command of this tick is (v, w) whatever follows; it is rated by
       // its best continuation (turning all along, or turning 0.5 s / 1 s
       // then straight), since the UAV re-plans every tick.
-      double clear = rollout_clearance(in, v, w, cp, up, arena);
+      double clear = clearance(v, w);
       if (iw != 0 && v > 0.0)
         for (double tt : {0.5, 1.0}) clear = std::max(clear, rollout_clearance(in, v, w, cp, up, arena, tt));
       // Closest to what the law wanted: the velocity after a quarter of the

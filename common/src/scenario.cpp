@@ -511,6 +511,10 @@ std::vector<Field> make_fields() {
             "the safety layer checks each command this far ahead (0 = off)"),
       field(control, "safety_margin", &C::safety_margin, non_negative(), "m",
             "clearance the safety layer keeps beyond the bodies' radii"),
+      field(control, "hover_horizon", &C::hover_horizon, non_negative(), "s",
+            "hovering must keep the margin to dynamic obstacles this long (<= safety_horizon: no extra check)"),
+      field(control, "obstacle_unsure", &C::obstacle_unsure, non_negative(), "m/s",
+            "how far a dynamic obstacle may deviate from its sensed velocity within the roll-out"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),
       field(allocation, "r_form", &A::r_form, positive(), "m",

@@ -140,6 +140,12 @@ struct ControlParams {
   /// safe command of a small dynamic window is used instead. 0 = off.
   double safety_horizon = 1.5;  ///< s
   double safety_margin = 2.0;   ///< m beyond the bodies' radii (sensed positions are noisy)
+  /// s: hovering (v = 0, where a unicycle cannot turn) must keep the margin
+  /// to the dynamic obstacles this long; <= safety_horizon = no extra check
+  double hover_horizon = 3.0;
+  /// m/s: a dynamic obstacle may deviate from its sensed velocity by this
+  /// much within the roll-out (they redraw their velocity every few seconds)
+  double obstacle_unsure = 2.0;
 };
 
 /// Allocation (section 3.2-3.3 of the main paper).

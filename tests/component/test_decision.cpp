@@ -740,5 +740,40 @@ TEST(DecisionSplit, AllocationFollowsATargetLeavingItsFormationWithinThreePeriod
   }
 }
 
+// A mission UAV vanishes (its process was killed: the world drops it from
+// the live ids). The survivors re-allocate at once: within 2 periods they all
+// hold one allocation without it, each with a slot of its own. (8 pursuers
+// for 3 targets with k = 3: by the capacity policy the two closest targets
+// get 3 + 5 and the farthest waits; with on_capture: land it comes next.)
+TEST(DecisionLoss, SurvivorsReallocateWithinTwoPeriods) {
+  Params p = params(9, 3);
+  std::vector<Vec2> starts;
+  Rng rng(11, 1);
+  for (int i = 0; i < 9; ++i) starts.emplace_back(rng.uniform(20, 180), rng.uniform(20, 180));
+  MiniSwarm s(p, starts, {{101, Vec2(50, 60)}, {102, Vec2(150, 60)}, {103, Vec2(100, 160)}});
+  for (int k = 0; k < 10; ++k) s.step();
+  const int lost = 9;
+  ASSERT_GE(s.out[lost].claim.target_id, 0);
+  s.ids.erase(std::find(s.ids.begin(), s.ids.end(), lost));
+  s.last_perception.erase(lost);
+  s.last_claim.erase(lost);
+  int agreed = -1;
+  for (int k = 1; k <= 2 && agreed < 0; ++k) {
+    s.step();
+    std::set<uint64_t> digests;
+    std::set<std::pair<int, int>> slots;
+    bool without_lost = true, all_placed = true;
+    for (int id : s.ids) {
+      const Claim& c = s.out[id].claim;
+      digests.insert(c.allocation_digest);
+      all_placed = all_placed && c.target_id >= 0 && slots.insert({c.cluster, c.slot}).second;
+      without_lost = without_lost && s.out[id].allocation.find(lost) == nullptr &&
+                     s.out[id].allocation.assignments.size() == 8;
+    }
+    if (digests.size() == 1 && without_lost && all_placed) agreed = k;
+  }
+  EXPECT_GE(agreed, 1) << "the survivors did not agree on an allocation without uav " << lost << " within 2 periods";
+}
+
 }  // namespace
 }  // namespace roundup::agent

@@ -471,16 +471,16 @@ def case_realtime_limited_sensing():
 
 
 def case_auction():
-    """method auction over DDS (bids on roundup/bid), the default scenario, lockstep."""
+    """method auction over DDS (bids on roundup/bid), group-free seed 1 (9 vs 3, two clusters), lockstep."""
     (d,) = pick_domains(ARGS.index)
-    run = Launch("auction", scenario("dispersed-mixed.yaml"), d, ["--method", "auction"], timeout=150).start()
+    run = Launch("auction", scenario("group-free.yaml"), d, ["--method", "auction"], timeout=150).start()
     run.wait()
     run.check_cleanup()
     run.expect_rc(0)
     s = run.summary()
     run.check_mission_ok(s)
     au = s.get("auction", {})
-    if not au.get("bids") or au.get("bid_messages", 0) < 9 * 50:
+    if not au.get("bids") or au.get("bid_messages", 0) < 9 * 100:
         run.fail(f"expected bids over roundup/bid from every UAV, got {au}")
     if not s.get("oracle", {}).get("scored"):
         run.fail(f"expected periods scored against the oracle, got {s.get('oracle')}")

@@ -33,4 +33,4 @@ roundup_system_test(greedy 180)       # --method greedy over DDS
 roundup_system_test(ctrl_c 120)       # SIGINT during a realtime run
 roundup_system_test(parallel 240)     # two runs at once on two domains
 roundup_system_test(realtime_limited_sensing 150)  # realtime, sensing 40 m: fusion, agents agree
-roundup_system_test(auction 180)      # --method auction: bids over roundup/bid
+roundup_system_test(auction 180)      # --method auction (group-free): bids over roundup/bid

@@ -110,8 +110,8 @@ struct NoiseParams {
 /// Mission-UAV control law (section 3.1 of the main paper, Chang, Cao).
 struct ControlParams {
   double k_att = 1.0;        ///< 1/s, slot attraction (8)
-  double mu1 = 0.2;          ///< nearest-neighbour gain (12)
-  double mu2 = 0.02;         ///< farthest-neighbour gain (13)
+  double mu1 = 0.05;         ///< nearest-neighbour gain (12)
+  double mu2 = 0.005;        ///< farthest-neighbour gain (13)
   double r1 = 4.0;           ///< m, repulsion region boundary R1
   double r2 = 10.0;          ///< m, equilibrium region boundary R2
   double r3 = 40.0;          ///< m, attraction region boundary R3
@@ -155,7 +155,7 @@ struct AllocationParams {
   double r_enc = 10.0;       ///< m, ring radius around a cluster (plus its spread)
   int period_ticks = 1;      ///< allocation period, ticks
   double hysteresis = 15.0;  ///< m, cost added for leaving the previous target
-  double lookahead = 1.0;    ///< s, targets are predicted this far ahead
+  double lookahead = 0.5;    ///< s, targets are predicted this far ahead
   double slot_margin = 3.0;  ///< m, slots are kept this far inside the walls
   double track_timeout = 5.0;///< s, an unseen target's fused track is dropped after this
   /// With no target known, UAV i of n heads for the point at angle

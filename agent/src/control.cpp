@@ -329,6 +329,29 @@ double hover_clearance(const ControlInput& in, const ControlParams& cp, const Ua
   return worst;
 }
 
+// Whether a unicycle at (p, th) can still turn round: one of its two full
+// turning circles (radius r_min, left or right) keeps `floor` metres from
+// every static obstacle. A UAV that stops nose-first in front of an obstacle
+// with neither circle free can never move again (it cannot turn in place);
+// the filter does not let a command lead into such a pose. Walls are
+// virtual (the world keeps UAVs inside), so they do not count.
+bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavParams& up, double floor) {
+  if (up.r_min <= 0) return true;
+  for (double side : {1.0, -1.0}) {
+    const Vec2 centre = p + side * up.r_min * Vec2(-std::sin(th), std::cos(th));
+    bool free = true;
+    for (const auto& o : in.obstacles) {
+      if (o.velocity.squaredNorm() > 0) continue;  // dynamic ones move on; the roll-out handles them
+      if ((centre - o.position).norm() - up.r_min - o.radius - up.radius < floor) {
+        free = false;
+        break;
+      }
+    }
+    if (free) return true;
+  }
+  return false;
+}
+
 // One-step reciprocal rule (ours; the paper has no such rule). The world
 // applies every command of a tick at once, and every UAV (targets too) runs
 // this same filter, each predicting the others from their sensed velocity of
@@ -400,9 +423,17 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // The one-step rule (step_slack) is a hard constraint on every command,
   // the nominal one included; the roll-out margin ranks the others.
   constexpr double kSlackTol = -1e-9;
+  const double turn_floor = 0.25 * cp.safety_margin;
+  const bool turnable_now = can_turn_round(in, in.position, in.heading, up, turn_floor);
   const auto clearance = [&](double v, double w) {
     double c = rollout_clearance(in, v, w, cp, up, arena);
     if (v <= 0.0 && cp.hover_horizon > cp.safety_horizon) c = std::min(c, hover_clearance(in, cp, up));
+    // A step into a pose from which it could never turn round ranks below
+    // every command of the first two tiers.
+    if (turnable_now && v > 0.0) {
+      const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+      if (!can_turn_round(in, p1, in.heading + w * in.step_dt, up, turn_floor)) c = std::min(c, turn_floor - 1e-3);
+    }
     return c;
   };
   if (step_slack(in, cmd.v, cp, up, arena) >= kSlackTol && clearance(cmd.v, cmd.omega) >= cp.safety_margin)
@@ -412,8 +443,9 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // it can creep out along the obstacle instead of freezing at v = 0, where a
   // unicycle cannot turn; if there is none again, the one with the largest
   // clearance.
-  UnicycleCommand best = cmd, relaxed = cmd, safest = cmd, least_bad = {0.0, 0.0};
-  double best_cost = INFINITY, relaxed_cost = INFINITY, safest_clear = -INFINITY;
+  UnicycleCommand best = cmd, relaxed = cmd, safest = cmd, least_bad = {0.0, 0.0}, relaxed_moving = cmd;
+  double best_cost = INFINITY, relaxed_cost = INFINITY, safest_clear = -INFINITY, relaxed_moving_cost = INFINITY;
+  int first_tier_moving = 0;
   double least_bad_slack = -INFINITY;
   for (int iv = 0; iv <= 4; ++iv) {
     const double v = up.v_max * iv / 4.0;
@@ -441,6 +473,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       // horizon against the desired one.
       const double th = in.heading + w * cp.safety_horizon * 0.25;
       const double cost = (v * Vec2(std::cos(th), std::sin(th)) - desired).norm();
+      if (clear >= cp.safety_margin && v > 0.0) ++first_tier_moving;
       if (clear >= cp.safety_margin && cost < best_cost) {
         best_cost = cost;
         best = {v, w};
@@ -452,6 +485,10 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
         relaxed_cost = relaxed_score;
         relaxed = {v, w};
       }
+      if (v > 0.0 && clear >= 0.25 * cp.safety_margin && relaxed_score < relaxed_moving_cost) {
+        relaxed_moving_cost = relaxed_score;
+        relaxed_moving = {v, w};
+      }
       if (clear > safest_clear) {
         safest_clear = clear;
         safest = {v, w};
@@ -459,6 +496,14 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     }
   }
   if (changed) *changed = true;
+  // Hovering as the only command that keeps the full margin, while the law
+  // wants to move: a unicycle that hovers cannot turn, so it would stay
+  // there for good (a UAV stopped nose-first before an obstacle whose only
+  // way out is a turn that passes inside the margin). Take the best moving
+  // command that keeps a quarter of the margin instead.
+  if (cp.unstick && std::isfinite(best_cost) && best.v <= 0.0 && first_tier_moving == 0 &&
+      desired.norm() > cp.hover_below && std::isfinite(relaxed_moving_cost))
+    return relaxed_moving;
   if (std::isfinite(best_cost)) return best;
   if (std::isfinite(relaxed_cost)) return relaxed;
   return std::isfinite(safest_clear) ? safest : least_bad;

@@ -515,6 +515,8 @@ std::vector<Field> make_fields() {
             "hovering must keep the margin to dynamic obstacles this long (<= safety_horizon: no extra check)"),
       field(control, "obstacle_unsure", &C::obstacle_unsure, non_negative(), "m/s",
             "how far a dynamic obstacle may deviate from its sensed velocity within the roll-out"),
+      field(control, "unstick", &C::unstick, "",
+            "when only hovering keeps the full margin but the law wants to move, move within a quarter of it"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),
       field(allocation, "r_form", &A::r_form, positive(), "m",

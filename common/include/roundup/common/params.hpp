@@ -146,6 +146,9 @@ struct ControlParams {
   /// m/s: a dynamic obstacle may deviate from its sensed velocity by this
   /// much within the roll-out (they redraw their velocity every few seconds)
   double obstacle_unsure = 2.0;
+  /// when hovering is the only command keeping the full margin but the law
+  /// wants to move, take the best moving one keeping a quarter of it
+  bool unstick = true;
 };
 
 /// Allocation (section 3.2-3.3 of the main paper).

@@ -1,5 +1,6 @@
 #include "roundup/common/dds_node.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
@@ -48,7 +49,9 @@ Duration_t to_duration(double s) {
   return Duration_t(sec, static_cast<uint32_t>((s - sec) * 1e9));
 }
 
-fdds::TypeSupport type_support(TopicKind k) {
+}  // namespace
+
+fdds::TypeSupport make_type_support(TopicKind k) {
   using namespace roundup::msg;
   switch (k) {
     case TopicKind::Scenario: return fdds::TypeSupport(new ScenarioPubSubType());
@@ -63,6 +66,8 @@ fdds::TypeSupport type_support(TopicKind k) {
   }
   throw std::logic_error("unknown topic kind");
 }
+
+namespace {
 
 bool keyed(TopicKind k) {
   return k == TopicKind::Sensor || k == TopicKind::Command || k == TopicKind::State ||
@@ -204,9 +209,38 @@ UavIdFilterFactory& uav_id_filter_factory() {
 
 }  // namespace
 
-Node::Node(const NodeOptions& opt) : opt_(opt) {
-  registerroundupTypes();
-  fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
+
+TopicInfo topic_info(TopicKind k) {
+  const TopicQos q = topic_qos(k);
+  TopicInfo t{topic_name(k), make_type_support(k).get_type_name(), keyed(k), q.reliable, q.transient_local,
+              q.keep_all, q.depth, q.reader_depth, q.periodic ? kPeriodicDeadline : 0.0};
+  return t;
+}
+
+bool topic_kind_from_name(const std::string& name, TopicKind& k) {
+  for (TopicKind t : all_topics()) {
+    const std::string full = topic_name(t);
+    if (name == full || "roundup/" + name == full) {
+      k = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+fdds::DomainParticipantQos participant_qos(const NodeOptions& opt) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // An explicit load of the profile file, so that a bad file is an error
+  // naming it rather than a log line and the built-in defaults.
+  if (const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); file && *file) {
+    if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(std::string("cannot load the Fast DDS XML profile '") + file +
+                               "' (FASTRTPS_DEFAULT_PROFILES_FILE / --profile)");
+  } else {
+    factory->load_profiles();
+  }
+  fdds::DomainParticipantQos pqos;
+  factory->get_default_participant_qos(pqos);
   pqos.name(opt.name);
   auto& disc = pqos.wire_protocol().builtin.discovery_config;
   // Short lease so that a killed peer is dropped in ~lease_s (DESIGN.md).
@@ -214,6 +248,12 @@ Node::Node(const NodeOptions& opt) : opt_(opt) {
   disc.leaseDuration_announcementperiod = to_duration(opt.lease_s / 3.0);
   disc.initial_announcements.count = 10;
   disc.initial_announcements.period = to_duration(0.05);
+  return pqos;
+}
+
+Node::Node(const NodeOptions& opt) : opt_(opt) {
+  registerroundupTypes();
+  const fdds::DomainParticipantQos pqos = participant_qos(opt);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       opt.domain, pqos, this, fdds::StatusMask::none());
   if (!participant_)
@@ -247,7 +287,7 @@ Node::~Node() {
 fdds::Topic* Node::topic(TopicKind k) {
   auto it = topics_.find(k);
   if (it != topics_.end()) return it->second;
-  fdds::TypeSupport ts = type_support(k);
+  fdds::TypeSupport ts = make_type_support(k);
   if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(std::string("cannot register the type of ") + topic_name(k));
   fdds::Topic* t = participant_->create_topic(topic_name(k), ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "launcher.hpp"
+#include "roundup/common/cli.hpp"
 
 namespace {
 void on_signal(int) { roundup::launch::request_stop(); }
@@ -29,6 +30,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--bench", opt.bench, "print ticks/s, discovery time, CPU and peak memory per process");
   app.add_flag("--quiet", opt.quiet, "no progress line");
+  roundup::add_profile_option(app);
+  auto* ds_opt = app.add_option("--discovery-server", opt.discovery_server,
+                 "start a Fast DDS discovery server at IP[:PORT] (default 127.0.0.1:11811+domain) and make "
+                 "every process its client instead of multicast discovery")
+      ->expected(0, 1);
   app.add_option("--bin-dir", opt.bin_dir, "folder of roundup-world/-agent/-target (default: next to this)");
   try {
     app.parse(argc, argv);
@@ -36,6 +42,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : roundup::launch::kLaunchBadInput;
   }
+  if (*ds_opt && opt.discovery_server.empty()) opt.discovery_server = "127.0.0.1";
   if (*seed_opt) opt.seed = seed;
   if (*method_opt) opt.method = method;
   if (*clock_opt) opt.clock = clock;

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -177,6 +178,37 @@ int clean_shm(int domain) {
 
 void request_stop() { g_stop.store(true); }
 
+bool parse_server_address(const std::string& s, int domain, std::string& ip, int& port) {
+  const auto colon = s.rfind(':');
+  ip = s.substr(0, colon);
+  port = 11811 + domain;
+  if (colon != std::string::npos) {
+    const std::string p = s.substr(colon + 1);
+    if (p.empty() || p.find_first_not_of("0123456789") != std::string::npos || p.size() > 5) return false;
+    port = std::stoi(p);
+    if (port < 1 || port > 65535) return false;
+  }
+  if (ip.empty() || ip.find_first_not_of("0123456789.") != std::string::npos) return false;
+  int dots = 0;
+  for (char c : ip) dots += c == '.';
+  return dots == 3;
+}
+
+namespace {
+
+// The first executable `name` on $PATH, or "".
+std::string find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path ? path : "/usr/bin:/bin");
+  for (std::string dir; std::getline(ss, dir, ':');) {
+    const fs::path f = fs::path(dir.empty() ? "." : dir) / name;
+    if (access(f.c_str(), X_OK) == 0) return f.string();
+  }
+  return "";
+}
+
+}  // namespace
+
 int launch(const LaunchOptions& opt) {
   // 1. The scenario, validated before anything is spawned.
   std::vector<std::string> overrides = opt.overrides;
@@ -206,12 +238,52 @@ int launch(const LaunchOptions& opt) {
   }
   fs::remove(fs::path(out_dir) / "summary.json", ec);
 
+  std::string ds_ip;
+  int ds_port = 0;
+  if (!opt.discovery_server.empty() && !parse_server_address(opt.discovery_server, opt.domain, ds_ip, ds_port)) {
+    std::cerr << "roundup-launch: error: --discovery-server '" << opt.discovery_server
+              << "' is not IPv4[:PORT] (e.g. 127.0.0.1:11811)\n";
+    return kLaunchBadInput;
+  }
   const std::string bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
   for (const char* b : {"roundup-world", "roundup-agent", "roundup-target"})
     if (access((fs::path(bin) / b).c_str(), X_OK) != 0) {
       std::cerr << "roundup-launch: error: " << (fs::path(bin) / b).string() << " not found or not executable\n";
       return kLaunchCrashed;
     }
+
+  // 1b. The discovery server, when asked for: started first, and every
+  // process (this one included) becomes its client through
+  // ROS_DISCOVERY_SERVER, which Fast DDS reads when a participant with
+  // SIMPLE discovery is created (the server id 0 is the first entry).
+  Child server;
+  server.name = "discovery server";
+  if (!ds_ip.empty()) {
+    const std::string exe = find_on_path("fast-discovery-server");
+    if (exe.empty()) {
+      std::cerr << "roundup-launch: error: --discovery-server needs fast-discovery-server (package fastdds-tools) "
+                   "on PATH\n";
+      return kLaunchCrashed;
+    }
+    server.log = (fs::path(out_dir) / "logs" / "discovery-server.log").string();
+    server.pid = spawn({exe, "-i", "0", "-l", ds_ip, "-p", std::to_string(ds_port)}, server.log);
+    server.running = server.pid > 0;
+    const std::string uri = ds_ip + ":" + std::to_string(ds_port);
+    setenv("ROS_DISCOVERY_SERVER", uri.c_str(), 1);
+    std::cerr << "roundup-launch: discovery server " << uri << " (pid " << server.pid << ")\n";
+    usleep(200000);
+    if (reap(server, false)) {
+      std::cerr << "roundup-launch: error: the discovery server " << describe_exit(server) << "; its log "
+                << server.log << " ends with:\n"
+                << tail(server.log, 5);
+      return kLaunchCrashed;
+    }
+  }
+  const auto stop_server = [&] {
+    std::vector<Child> s{server};
+    stop_all(s, 2.0);
+    server = s.front();
+  };
 
   // 2. The launcher's own participant: it reads the status for progress.
   dds::NodeOptions no;
@@ -224,6 +296,7 @@ int launch(const LaunchOptions& opt) {
     status_r = node->reader(dds::TopicKind::Status);
   } catch (const std::exception& e) {
     std::cerr << "roundup-launch: error: " << e.what() << "\n";
+    stop_server();
     return kLaunchCrashed;
   }
 
@@ -321,6 +394,7 @@ int launch(const LaunchOptions& opt) {
   }
   stop_all(children, 2.0);
   node.reset();
+  stop_server();
   if (const int n = clean_shm(opt.domain); n > 0)
     std::cerr << "roundup-launch: removed " << n << " shared-memory files left by killed processes\n";
 

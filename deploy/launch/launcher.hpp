@@ -29,7 +29,14 @@ struct LaunchOptions {
   bool quiet = false;                   ///< no progress line
   double startup_timeout = 30.0;
   std::string bin_dir;                  ///< where the roundup-* binaries are ("" = next to this one)
+  /// IP:PORT of a Fast DDS discovery server the launcher starts itself
+  /// (fast-discovery-server -i 0) and makes every process a client of
+  /// (ROS_DISCOVERY_SERVER); "" = the discovery of the profile (multicast).
+  std::string discovery_server;
 };
+
+/// "IP:PORT" or "IP" (port 11811 + domain) -> (ip, port); false if malformed.
+bool parse_server_address(const std::string& s, int domain, std::string& ip, int& port);
 
 /// Runs one mission; returns a LaunchExit code.
 int launch(const LaunchOptions& opt);

@@ -19,6 +19,7 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -46,12 +47,38 @@ struct PeerEvent {
   std::string name;
 };
 
+/// A topic's type name and the QoS every roundup endpoint of it uses
+/// (DESIGN.md "Topics"), for tools that make their own endpoints.
+struct TopicInfo {
+  const char* name;        ///< "roundup/state"
+  std::string type_name;   ///< registered type name, "roundup::msg::State"
+  bool keyed;              ///< keyed by uav_id
+  bool reliable;
+  bool transient_local;
+  bool keep_all;
+  int depth;               ///< writer history depth per instance (keep-last)
+  int reader_depth;        ///< reader history depth per instance (keep-last)
+  double deadline_s;       ///< Deadline QoS period, 0 = none
+};
+TopicInfo topic_info(TopicKind k);
+/// The topic kind of "roundup/state" or "state"; false if there is none.
+bool topic_kind_from_name(const std::string& name, TopicKind& k);
+/// A new type support of topic k's type (register it before use).
+fdds::TypeSupport make_type_support(TopicKind k);
+
 struct NodeOptions {
   int domain = 0;
   std::string name;            ///< participant name, e.g. "roundup-agent-3"
   double lease_s = 1.5;        ///< participant lease duration
   int max_uavs = 256;          ///< sizes keyed readers' resource limits
 };
+
+/// The participant QoS of every roundup process: the factory's default
+/// (from the Fast DDS XML profile, if one is loaded: --profile FILE or
+/// FASTRTPS_DEFAULT_PROFILES_FILE) with our name, short lease and initial
+/// announcements. Throws with the file's name if the profile cannot be
+/// loaded.
+fdds::DomainParticipantQos participant_qos(const NodeOptions& opt);
 
 /// Owns a DomainParticipant and everything in it.
 class Node : public fdds::DomainParticipantListener {

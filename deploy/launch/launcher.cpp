@@ -194,20 +194,6 @@ bool parse_server_address(const std::string& s, int domain, std::string& ip, int
   return dots == 3;
 }
 
-namespace {
-
-// The first executable `name` on $PATH, or "".
-std::string find_on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "/usr/bin:/bin");
-  for (std::string dir; std::getline(ss, dir, ':');) {
-    const fs::path f = fs::path(dir.empty() ? "." : dir) / name;
-    if (access(f.c_str(), X_OK) == 0) return f.string();
-  }
-  return "";
-}
-
-}  // namespace
 
 int launch(const LaunchOptions& opt) {
   // 1. The scenario, validated before anything is spawned.
@@ -259,14 +245,15 @@ int launch(const LaunchOptions& opt) {
   Child server;
   server.name = "discovery server";
   if (!ds_ip.empty()) {
-    const std::string exe = find_on_path("fast-discovery-server");
-    if (exe.empty()) {
-      std::cerr << "roundup-launch: error: --discovery-server needs fast-discovery-server (package fastdds-tools) "
-                   "on PATH\n";
+    // Our own server: fast-discovery-server of Fast DDS 2.9.1 crashes on
+    // the roundup types (deploy/tools/discovery_server.cpp says why).
+    const std::string exe = (fs::path(bin) / "roundup-discovery-server").string();
+    if (access(exe.c_str(), X_OK) != 0) {
+      std::cerr << "roundup-launch: error: " << exe << " not found or not executable\n";
       return kLaunchCrashed;
     }
     server.log = (fs::path(out_dir) / "logs" / "discovery-server.log").string();
-    server.pid = spawn({exe, "-i", "0", "-l", ds_ip, "-p", std::to_string(ds_port)}, server.log);
+    server.pid = spawn({exe, "--ip", ds_ip, "--port", std::to_string(ds_port)}, server.log);
     server.running = server.pid > 0;
     const std::string uri = ds_ip + ":" + std::to_string(ds_port);
     setenv("ROS_DISCOVERY_SERVER", uri.c_str(), 1);
@@ -280,6 +267,10 @@ int launch(const LaunchOptions& opt) {
     }
   }
   const auto stop_server = [&] {
+    if (server.running && reap(server, false))
+      std::cerr << "roundup-launch: the discovery server had stopped during the run (" << describe_exit(server)
+                << "); its log " << server.log << " ends with:\n"
+                << tail(server.log, 5);
     std::vector<Child> s{server};
     stop_all(s, 2.0);
     server = s.front();

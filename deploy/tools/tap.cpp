@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "roundupTypeObject.h"
@@ -69,7 +70,20 @@ Tap::Tap(int domain, const std::string& name) {
   dds::NodeOptions no;
   no.domain = domain;
   no.name = name;
-  const fdds::DomainParticipantQos pqos = dds::participant_qos(no);
+  fdds::DomainParticipantQos pqos = dds::participant_qos(no);
+  // With a discovery server (the profile's CLIENT, or ROS_DISCOVERY_SERVER)
+  // a client learns only the participants it shares topics with; a tool
+  // must see all of them, so it is a SUPER_CLIENT of the same servers.
+  auto& disc = pqos.wire_protocol().builtin.discovery_config;
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  if (disc.discoveryProtocol == DiscoveryProtocol_t::SIMPLE && !eprosima::fastdds::rtps::ros_discovery_server_env().empty()) {
+    if (!eprosima::fastdds::rtps::load_environment_server_info(disc.m_DiscoveryServers))
+      throw std::invalid_argument("ROS_DISCOVERY_SERVER='" + eprosima::fastdds::rtps::ros_discovery_server_env() +
+                                  "' is not a list of IPv4:PORT");
+    disc.discoveryProtocol = DiscoveryProtocol_t::SUPER_CLIENT;
+  } else if (disc.discoveryProtocol == DiscoveryProtocol_t::CLIENT) {
+    disc.discoveryProtocol = DiscoveryProtocol_t::SUPER_CLIENT;
+  }
   // Discovery callbacks only: no data status goes to the listener.
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pqos, this,
                                                                                    fdds::StatusMask::none());

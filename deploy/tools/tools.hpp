@@ -50,6 +50,13 @@ struct ReplayOptions {
 };
 int run_replay(const ReplayOptions& opt, const std::atomic<bool>& stop);
 
+struct DiscoveryServerOptions {
+  std::string ip = "127.0.0.1";
+  int port = 11811;
+  int server_id = 0;
+};
+int run_discovery_server(const DiscoveryServerOptions& opt, const std::atomic<bool>& stop);
+
 /// "state" / "roundup/state" -> the topic names to use; throws
 /// std::invalid_argument naming an unknown topic and listing the known ones.
 std::vector<std::string> resolve_topics(const std::vector<std::string>& names);

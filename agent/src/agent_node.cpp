@@ -74,6 +74,7 @@ int AgentApp::run() {
                        dds::matched(perception_r), s.params.uav.count, dds::matched(sensor_r),
                        dds::matched(clock_r));
   };
+  spec.started = [&] { return clock_r->get_unread_count() > 0; };
   const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
   if (!joined.info) return joined.exit_code;
   const Params& p = joined.info->params;

@@ -11,6 +11,8 @@
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
 
+#include <spdlog/spdlog.h>
+
 #include "roundupPubSubTypes.h"
 #include "roundupTypeObject.h"
 
@@ -234,13 +236,17 @@ fdds::DomainParticipantQos participant_qos(const NodeOptions& opt) {
   // naming it rather than a log line and the built-in defaults.
   if (const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); file && *file) {
     if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(std::string("cannot load the Fast DDS XML profile '") + file +
+      throw std::invalid_argument(std::string("cannot load the Fast DDS XML profile '") + file +
                                "' (FASTRTPS_DEFAULT_PROFILES_FILE / --profile)");
-  } else {
-    factory->load_profiles();
   }
+  // Loads the default files once and takes the default participant profile
+  // into the factory's default QoS (an explicit load alone does not, 2.9.1).
+  factory->load_profiles();
   fdds::DomainParticipantQos pqos;
   factory->get_default_participant_qos(pqos);
+  spdlog::debug("participant QoS: builtin transports {}, {} user transports, discovery protocol {}",
+                pqos.transport().use_builtin_transports, pqos.transport().user_transports.size(),
+                static_cast<int>(pqos.wire_protocol().builtin.discovery_config.discoveryProtocol));
   pqos.name(opt.name);
   auto& disc = pqos.wire_protocol().builtin.discovery_config;
   // Short lease so that a killed peer is dropped in ~lease_s (DESIGN.md).

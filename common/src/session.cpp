@@ -98,6 +98,13 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
                std::chrono::duration<double>(steady::now() - t_start).count());
   msg::Command hello = to_msg(Command{spec.uav_id, -1, 0.0, 0.0});
   command_w->write(&hello);
+  // The world keeps a set of hellos and ignores tick -1 once running, so a
+  // repeated hello is harmless (JoinSpec::started says why it is needed).
+  if (spec.started) {
+    const auto until = t_start + std::chrono::duration<double>(spec.timeout_s);
+    while (!stop.load() && steady::now() < until && !wait_until(node, spec.started, 0.25, stop))
+      command_w->write(&hello);
+  }
   out.info = std::move(info);
   return out;
 }

@@ -231,6 +231,14 @@ int launch(const LaunchOptions& opt) {
               << "' is not IPv4[:PORT] (e.g. 127.0.0.1:11811)\n";
     return kLaunchBadInput;
   }
+  try {  // a bad --profile / FASTRTPS_DEFAULT_PROFILES_FILE is bad input: nothing is spawned
+    dds::NodeOptions probe;
+    probe.name = dds::participant_name("launch");
+    dds::participant_qos(probe);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "roundup-launch: error: " << e.what() << "\n";
+    return kLaunchBadInput;
+  }
   const std::string bin = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
   for (const char* b : {"roundup-world", "roundup-agent", "roundup-target"})
     if (access((fs::path(bin) / b).c_str(), X_OK) != 0) {

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -69,12 +70,13 @@ int run_record(const RecordOptions& opt, const std::atomic<bool>& stop) {
     f->out.open(fs::path(opt.dir) / f->file, std::ios::trunc);
     if (!f->out) throw std::invalid_argument("cannot write " + (fs::path(opt.dir) / f->file).string());
     files[n] = std::move(f);
-    tap.subscribe(k, 256);
+    tap.subscribe(k, 0);  // keep-all: every sample, even while the files lag behind
   }
   const std::string started = utc_now();
   spdlog::info("recording {} topics of domain {} into {}", names.size(), opt.domain, opt.dir);
   const auto t0 = steady::now();
   std::optional<steady::time_point> finished_at;
+  std::set<int64_t> clock_ticks;
   const auto elapsed = [&] { return std::chrono::duration<double>(steady::now() - t0).count(); };
   while (!stop.load() && (opt.duration < 0 || elapsed() < opt.duration) &&
          !(finished_at && steady::now() - *finished_at > std::chrono::seconds(1))) {
@@ -88,6 +90,7 @@ int run_record(const RecordOptions& opt, const std::atomic<bool>& stop) {
       f.out << line.dump() << "\n";
       f.samples++;
       f.bytes += cdr.size();
+      if (k == dds::TopicKind::Clock) clock_ticks.insert(static_cast<const msg::Clock*>(s)->tick());
       if (opt.until_finished && !finished_at) {
         const bool clock_end = k == dds::TopicKind::Clock && static_cast<const msg::Clock*>(s)->finished();
         const bool status_end = k == dds::TopicKind::Status && static_cast<const msg::Status*>(s)->mission_state() >= 2;
@@ -100,6 +103,18 @@ int run_record(const RecordOptions& opt, const std::atomic<bool>& stop) {
             {"started_utc", started},
             {"duration_s", elapsed()},
             {"topics", json::object()}};
+  // The writers keep the last sample per UAV (DESIGN.md): an observer that
+  // falls behind a lockstep run at full speed (a loaded CPU) loses samples,
+  // the run does not wait for it. The clock has one sample per tick, so its
+  // gaps say how much was lost.
+  const int64_t missing = clock_ticks.empty() ? 0
+                                               : (*clock_ticks.rbegin() - *clock_ticks.begin() + 1) -
+                                                     static_cast<int64_t>(clock_ticks.size());
+  meta["clock_ticks_missing"] = missing;
+  if (missing > 0)
+    spdlog::warn("{} clock ticks between the first and the last recorded one are missing: this recorder fell "
+                 "behind (keep-last writers do not wait for observers); record a realtime run to get them all",
+                 missing);
   uint64_t total = 0;
   for (auto& [n, f] : files) {
     f->out.close();

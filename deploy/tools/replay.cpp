@@ -94,7 +94,11 @@ int render(const ReplayOptions& opt, const json& meta) {
   r.params = parse_scenario(scen->at("params_yaml").get<std::string>(), opt.dir + " (recorded scenario)");
   // Obstacles are not on a topic: the world places them from the scenario and
   // its seed, so its initial state gives them (dynamic ones at their start).
-  r.obstacles = world::World(r.params).obstacles();
+  // The bodies (ids, roles, start poses) likewise; their tracks come from
+  // the recorded ground truth below.
+  const world::World initial(r.params);
+  r.obstacles = initial.obstacles();
+  r.bodies = initial.bodies();
   for (const auto& e : entries) {
     if (e.kind != dds::TopicKind::State || !e.data.value("alive", false)) continue;
     const auto& d = e.data;
@@ -118,6 +122,14 @@ int render(const ReplayOptions& opt, const json& meta) {
                            [](const auto& a, const auto& b) { return a.tick == b.tick && a.id == b.id; }),
                r.rows.end());
   r.ticks = r.rows.back().tick;
+  for (auto& b : r.bodies) {  // the final pose of each body, and whether it was still alive
+    for (auto it = entries.rbegin(); it != entries.rend(); ++it)
+      if (it->kind == dds::TopicKind::State && it->data.at("uav_id").get<int>() == b.id) {
+        b.alive = it->data.at("alive").get<bool>();
+        b.position = Vec2(it->data.at("position").at("x").get<double>(), it->data.at("position").at("y").get<double>());
+        break;
+      }
+  }
   std::error_code ec;
   fs::create_directories(opt.render, ec);
   for (const auto& [name, text] : {std::pair<std::string, std::string>{"trajectories.csv", world::trajectories_csv(r)},

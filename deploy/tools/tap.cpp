@@ -119,11 +119,12 @@ void Tap::subscribe(dds::TopicKind k, int depth) {
   q.reliability().kind = info.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = info.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   const int instances = info.keyed ? 256 : 1;
-  if (info.keep_all) {
+  if (info.keep_all || depth <= 0) {
+    const int n = depth <= 0 ? 1000000 : 200000;
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-    q.resource_limits().max_samples = 200000;
-    q.resource_limits().max_instances = 1;
-    q.resource_limits().max_samples_per_instance = 200000;
+    q.resource_limits().max_samples = n;
+    q.resource_limits().max_instances = instances;
+    q.resource_limits().max_samples_per_instance = n / instances;  // Fast DDS: max_samples >= their product
   } else {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = depth;

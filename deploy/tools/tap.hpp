@@ -56,7 +56,10 @@ class Tap : public fdds::DomainParticipantListener {
   Tap& operator=(const Tap&) = delete;
 
   /// A reader of topic k: the topic's reliability and durability (DESIGN.md),
-  /// keep-last `depth` per instance (keep-all for the event topic).
+  /// keep-last `depth` per instance (keep-all for the event topic), or
+  /// keep-all with room for a backlog of 10^6 samples when `depth` <= 0 (the
+  /// recorder: a lockstep run writes faster than a sample is turned into
+  /// JSON, and keep-last would drop the oldest).
   void subscribe(dds::TopicKind k, int depth = 64);
 
   using SampleFn = std::function<void(dds::TopicKind, const void* sample, const fdds::SampleInfo& info,

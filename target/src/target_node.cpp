@@ -39,6 +39,7 @@ int TargetApp::run() {
     return fmt::format("world sensor writer {}, clock {}, command reader {}", dds::matched(sensor_r),
                        dds::matched(clock_r), dds::matched(command_w));
   };
+  spec.started = [&] { return clock_r->get_unread_count() > 0; };
   const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
   if (!joined.info) return joined.exit_code;
   const Params& p = joined.info->params;

@@ -32,3 +32,25 @@ roundup_system_test(bad_input 120)    # exit 2, the key named, nothing spawned
 roundup_system_test(greedy 180)       # --method greedy over DDS
 roundup_system_test(ctrl_c 120)       # SIGINT during a realtime run
 roundup_system_test(parallel 240)     # two runs at once on two domains
+
+# The observation and deployment tools (tools_test.py): roundup-echo,
+# --profile with deploy/qos, --discovery-server, roundup-record/-replay.
+set(ROUNDUP_TOOLS_DRIVER ${CMAKE_CURRENT_LIST_DIR}/tools_test.py)
+function(roundup_tools_test case timeout)
+  math(EXPR index "${ROUNDUP_SYSTEM_INDEX} + 1")
+  set(ROUNDUP_SYSTEM_INDEX ${index} PARENT_SCOPE)
+  add_test(NAME system.tools.${case}
+    COMMAND ${Python3_EXECUTABLE} ${ROUNDUP_TOOLS_DRIVER} ${case}
+      --index ${index}
+      --bin $<TARGET_FILE_DIR:roundup-launch>
+      --scenarios ${PROJECT_SOURCE_DIR}/deploy/scenarios
+      --qos ${PROJECT_SOURCE_DIR}/deploy/qos
+      --out ${CMAKE_CURRENT_BINARY_DIR}/system-out/tools-${case})
+  set_tests_properties(system.tools.${case} PROPERTIES
+    LABELS system TIMEOUT ${timeout} RUN_SERIAL TRUE)
+endfunction()
+
+roundup_tools_test(echo 120)             # --list, TOPIC, --hz during a realtime smoke run
+roundup_tools_test(profiles 120)         # udp-only.xml: no shm; default.xml: shm; bad profile: exit 2
+roundup_tools_test(discovery_server 120) # --discovery-server: clients only, seen through the server
+roundup_tools_test(record_replay 180)    # record == trajectories.csv, replay re-recorded equal, --render

@@ -76,8 +76,8 @@ struct NodeOptions {
 /// The participant QoS of every roundup process: the factory's default
 /// (from the Fast DDS XML profile, if one is loaded: --profile FILE or
 /// FASTRTPS_DEFAULT_PROFILES_FILE) with our name, short lease and initial
-/// announcements. Throws with the file's name if the profile cannot be
-/// loaded.
+/// announcements. Throws std::invalid_argument naming the file if the
+/// profile cannot be loaded.
 fdds::DomainParticipantQos participant_qos(const NodeOptions& opt);
 
 /// Owns a DomainParticipant and everything in it.

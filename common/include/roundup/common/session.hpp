@@ -48,6 +48,13 @@ struct JoinSpec {
   std::function<bool(const ScenarioInfo&)> discovered;
   /// what is still missing, for the error message
   std::function<std::string(const ScenarioInfo&)> missing;
+  /// true once the run has started (the first clock sample is there). Until
+  /// then the hello is written again every 0.25 s: the matched counts above
+  /// include any observer's readers (roundup-echo, roundup-record, other DDS
+  /// tools), so the first hello may go out before the world's own command
+  /// reader matched, and a volatile sample never reaches a reader matched
+  /// later. Empty: the hello is written once.
+  std::function<bool()> started;
 };
 
 struct Joined {

@@ -60,7 +60,17 @@ fdds::TypeSupport make_type_support(TopicKind k) {
     case TopicKind::Clock: return fdds::TypeSupport(new ClockPubSubType());
     case TopicKind::Sensor: return fdds::TypeSupport(new SensorFramePubSubType());
     case TopicKind::Command: return fdds::TypeSupport(new CommandPubSubType());
-    case TopicKind::State: return fdds::TypeSupport(new StatePubSubType());
+    case TopicKind::State: {
+      // roundup/state is for observers, other DDS implementations included:
+      // Cyclone DDS 0.10 rejects the TYPE_INFORMATION parameter Fast DDS
+      // 2.9.1 puts in its endpoint announcements as malformed and ignores
+      // the endpoint, so this topic's endpoints match by type name only
+      // (docs/operations.md "Interoperability").
+      auto* t = new StatePubSubType();
+      t->auto_fill_type_information(false);
+      t->auto_fill_type_object(false);
+      return fdds::TypeSupport(t);
+    }
     case TopicKind::Perception: return fdds::TypeSupport(new PerceptionPubSubType());
     case TopicKind::Claim: return fdds::TypeSupport(new ClaimPubSubType());
     case TopicKind::Event: return fdds::TypeSupport(new EventPubSubType());

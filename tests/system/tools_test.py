@@ -434,8 +434,43 @@ def case_record_replay():
         check_domain_clean(d, "record and replay")
 
 
+def case_cyclone():
+    """Eclipse Cyclone DDS (C, types from idl/roundup.idl by Cyclone's idlc) reads roundup/state during a run:
+    valid samples, equal to the world's trajectories.csv."""
+    (d,) = pick_domains(ARGS.index)
+    g = Group()
+    try:
+        run = g.add(launch("cyclone-run", scenario("smoke.yaml"), d,
+                           ["--clock", "realtime", "--set", "runtime.time_scale=4"])).start()
+        reader = g.add(Tool("cyclone-reader", "roundup-cyclone-state-reader", [d, 200, 20], 40)).start()
+        finish(g, run, [reader])
+    finally:
+        g.kill_all()
+    rows = {}
+    for row in run.read_csv():
+        rows[(int(row[0]), int(row[2]))] = (float(row[4]), float(row[5]), row[3])
+    lines = [line.split() for line in reader.stdout().splitlines()]
+    if len(lines) != 200:
+        reader.fail(f"expected 200 sample lines, got {len(lines)}")
+    matched = 0
+    for uav, tick, role, x, y, _heading, alive, _assigned in lines:
+        key = (int(tick), int(uav))
+        if int(uav) not in (1, 2, 3, 101) or alive != "1":
+            reader.fail(f"expected alive UAVs 1, 2, 3, 101 only, got {' '.join((uav, tick, role, alive))}")
+        if key in rows:
+            cx, cy, crole = rows[key]
+            if abs(cx - float(x)) > 6e-4 or abs(cy - float(y)) > 6e-4 or crole != ("target" if role == "1" else "mission"):
+                reader.fail(f"expected Cyclone's tick {tick} uav {uav} = trajectories.csv ({cx}, {cy}, {crole}), "
+                            f"got ({x}, {y}, role {role})")
+            matched += 1
+    if matched < 180:
+        reader.fail(f"expected (almost) every Cyclone sample in trajectories.csv, found {matched} of 200")
+    log(f"[cyclone] 200 samples read by Cyclone DDS, {matched} compared equal to trajectories.csv")
+    check_domain_clean(d, "the run")
+
+
 CASES = {"echo": case_echo, "profiles": case_profiles, "discovery_server": case_discovery_server,
-         "record_replay": case_record_replay}
+         "record_replay": case_record_replay, "cyclone": case_cyclone}
 
 
 def main():

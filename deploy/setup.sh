@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   librsvg2-bin python3
-  cyclonedds-dev cyclonedds-tools iproute2
+  cyclonedds-dev cyclonedds-tools iproute2 nftables
 )
 
 if [[ "${1:-}" != "--no-apt" ]]; then

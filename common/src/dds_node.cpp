@@ -319,6 +319,12 @@ fdds::DataWriter* Node::writer(TopicKind k) {
   fdds::DataWriterQos wqos = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(wqos, q, opt_.max_uavs, keyed(k), q.depth);
   wqos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  // A reliable writer announces what it has every 0.2 s (Fast DDS default:
+  // 3 s), so a sample lost on the network is repaired within a fraction of
+  // a second instead of seconds: on a lossy link (the netns test, 5 % loss)
+  // the last clock of a run otherwise missed the world's 2 s wait for its
+  // acknowledgement and the UAV processes saw the world vanish (exit 4).
+  wqos.reliable_writer_qos().times.heartbeatPeriod = to_duration(0.2);
   fdds::DataWriter* w = publisher_->create_datawriter(topic(k), wqos);
   if (!w) throw std::runtime_error(std::string("cannot create a writer on ") + topic_name(k));
   writers_[k] = w;

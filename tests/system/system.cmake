@@ -54,3 +54,8 @@ roundup_tools_test(echo 120)             # --list, TOPIC, --hz during a realtime
 roundup_tools_test(profiles 120)         # udp-only.xml: no shm; default.xml: shm; bad profile: exit 2
 roundup_tools_test(discovery_server 120) # --discovery-server: clients only, seen through the server
 roundup_tools_test(record_replay 180)    # record == trajectories.csv, replay re-recorded equal, --render
+# Network namespaces (root only, else skipped): world / agents / target on
+# three "hosts" over UDP, plain and with 20 ms delay + 5 % loss (tc netem;
+# nftables loss alone where the kernel has no netem).
+roundup_tools_test(netns 240)
+set_tests_properties(system.tools.netns PROPERTIES SKIP_RETURN_CODE 77)

@@ -469,8 +469,196 @@ def case_cyclone():
     check_domain_clean(d, "the run")
 
 
+SKIP = 77  # CTest SKIP_RETURN_CODE of the netns test
+
+
+class Skip(Exception):
+    """The case cannot run here (not root, no ip/tc): CTest reports it as skipped."""
+
+
+def sh(*cmd, check=True):
+    r = subprocess.run(list(map(str, cmd)), capture_output=True, text=True, timeout=30)
+    if check and r.returncode != 0:
+        raise Failure(f"$ {' '.join(map(str, cmd))} exited {r.returncode}: {r.stderr.strip()}")
+    return r.stdout
+
+
+class Hosts:
+    """Network namespaces joined by veth pairs to a bridge in a namespace of its own, made and torn down
+    here: nothing is added to the namespace the test runs in."""
+
+    def __init__(self, names):
+        tag = f"ru{os.getpid() % 100000}"
+        self.tag = tag
+        self.bridge_ns = f"{tag}br"
+        self.ns = {h: f"{tag}{h}" for h in names}
+        self.dev = {h: f"{tag}{h}0" for h in names}  # the host's end of its veth pair
+        a, b = 16 + os.getpid() % 200, (os.getpid() // 200) % 250
+        self.ip = {h: f"10.{a}.{b}.{i + 1}" for i, h in enumerate(names)}
+        self.made = []
+
+    def up(self):
+        sh("ip", "netns", "add", self.bridge_ns)
+        self.made.append(self.bridge_ns)
+        brx = ("ip", "netns", "exec", self.bridge_ns)
+        sh(*brx, "ip", "link", "set", "lo", "up")
+        sh(*brx, "ip", "link", "add", "br0", "type", "bridge", "mcast_snooping", "0")
+        sh(*brx, "ip", "link", "set", "br0", "up")
+        for h, ns in self.ns.items():
+            sh("ip", "netns", "add", ns)
+            self.made.append(ns)
+            peer = f"{self.tag}{h}1"
+            sh("ip", "link", "add", self.dev[h], "netns", ns, "type", "veth", "peer", "name", peer,
+               "netns", self.bridge_ns)
+            sh(*brx, "ip", "link", "set", peer, "master", "br0")
+            sh(*brx, "ip", "link", "set", peer, "up")
+            x = ("ip", "netns", "exec", ns)
+            sh(*x, "ip", "link", "set", "lo", "up")
+            sh(*x, "ip", "addr", "add", f"{self.ip[h]}/24", "dev", self.dev[h])
+            sh(*x, "ip", "link", "set", self.dev[h], "up")
+            sh(*x, "ip", "route", "add", "224.0.0.0/4", "dev", self.dev[h])
+        return self
+
+    def netem(self, delay_ms, loss_pct):
+        """Delay and loss on every host's outgoing link with tc netem; where the kernel has no netem
+        qdisc (sch_netem), the loss alone with nftables (random drop of outgoing UDP). Returns what was
+        applied, for the report."""
+        first = next(iter(self.ns))
+        probe = subprocess.run(["ip", "netns", "exec", self.ns[first], "tc", "qdisc", "replace", "dev",
+                                self.dev[first], "root", "netem", "delay", f"{delay_ms}ms", "loss", f"{loss_pct}%"],
+                               capture_output=True, text=True, timeout=30)
+        if probe.returncode == 0:
+            for h, ns in self.ns.items():
+                sh("ip", "netns", "exec", ns, "tc", "qdisc", "replace", "dev", self.dev[h], "root", "netem",
+                   "delay", f"{delay_ms}ms", "loss", f"{loss_pct}%")
+            return f"tc netem delay {delay_ms} ms, loss {loss_pct} %"
+        if not shutil.which("nft"):
+            raise Skip(f"tc netem is not available ({probe.stderr.strip()}) and nft (nftables) is not installed")
+        log(f"[netns] tc netem is not available in this kernel ({probe.stderr.strip()}): {loss_pct} % loss with "
+            f"nftables instead, and NO added delay")
+        for h, ns in self.ns.items():
+            x = ("ip", "netns", "exec", ns, "nft")
+            sh(*x, "add", "table", "inet", "roundup_loss")
+            sh(*x, "add", "chain", "inet", "roundup_loss", "out", "{ type filter hook output priority 0; }")
+            sh(*x, "add", "rule", "inet", "roundup_loss", "out", "meta", "l4proto", "udp", "numgen", "random",
+               "mod", "100", "<", str(loss_pct), "counter", "drop")
+        self.nft = True
+        return f"nftables {loss_pct} % loss of outgoing UDP (no delay: no netem in this kernel)"
+
+    def clear_netem(self):
+        for h, ns in self.ns.items():
+            sh("ip", "netns", "exec", ns, "tc", "qdisc", "del", "dev", self.dev[h], "root", check=False)
+            if getattr(self, "nft", False):
+                sh("ip", "netns", "exec", ns, "nft", "delete", "table", "inet", "roundup_loss", check=False)
+
+    def counters(self):
+        """Per host: packets/bytes sent and received on its link, and what netem dropped."""
+        out = {}
+        for h, ns in self.ns.items():
+            st = json.loads(sh("ip", "netns", "exec", ns, "ip", "-s", "-j", "link", "show", "dev", self.dev[h]))[0]
+            q = sh("ip", "netns", "exec", ns, "tc", "-s", "qdisc", "show", "dev", self.dev[h])
+            if getattr(self, "nft", False):
+                q = sh("ip", "netns", "exec", ns, "nft", "list", "table", "inet", "roundup_loss", check=False)
+                q = q.replace("counter packets", "dropped")
+            m = re.search(r"dropped (\d+)", q)
+            out[h] = {"tx_packets": st["stats64"]["tx"]["packets"], "tx_bytes": st["stats64"]["tx"]["bytes"],
+                      "rx_packets": st["stats64"]["rx"]["packets"], "rx_bytes": st["stats64"]["rx"]["bytes"],
+                      "netem_dropped": int(m.group(1)) if m else 0}
+        return out
+
+    def down(self):
+        for ns in reversed(self.made):
+            sh("ip", "netns", "del", ns, check=False)
+        self.made = []
+
+
+def netns_run(hosts, name, domain, placement, extra_world=(), timeout=120):
+    """The world, agents and targets of smoke.yaml spread over the namespaces, over UDP only."""
+    out = os.path.join(ARGS.out, name)
+    shutil.rmtree(out, ignore_errors=True)
+    env = {"ROUNDUP_BIN": ARGS.bin, "ROUNDUP_SCENARIO": scenario("smoke.yaml"), "ROUNDUP_OUT": out,
+           "ROUNDUP_DOMAIN": str(domain), "ROUNDUP_PROFILE": os.path.join(ARGS.qos, "udp-only.xml"),
+           "ROUNDUP_STARTUP_TIMEOUT": "30"}
+    run_role = os.path.join(os.path.dirname(ARGS.qos), "run-role.sh")
+    g = Group()
+    procs = {}
+    try:
+        for host, roles in placement.items():
+            for role in roles:
+                args = ["netns", "exec", hosts.ns[host], run_role, role]
+                e = dict(env, ROUNDUP_ARGS=" ".join(extra_world)) if role == "world" else env
+                procs[role] = g.add(Tool(f"{name}-{role}", "/usr/sbin/ip" if os.path.exists("/usr/sbin/ip") else
+                                         shutil.which("ip"), args, timeout, env=e))
+        t0 = time.monotonic()
+        for role in sorted(procs, key=lambda r: r != "world"):
+            procs[role].start()
+        for role, p in procs.items():
+            p.wait()
+        elapsed = time.monotonic() - t0
+    finally:
+        g.kill_all()
+    world = procs["world"]
+    world.expect_rc(0)
+    for role, p in procs.items():
+        p.expect_rc(0)
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    if s.get("success") is not True or s.get("collisions", {}).get("total") != 0:
+        world.fail(f"expected the mission to succeed without collision, got {s.get('outcome')!r}, "
+                   f"collisions {s.get('collisions')}")
+    return s, elapsed
+
+
+def case_netns():
+    """The project's own hosts: the world in one network namespace, the agents and the target in two others,
+    joined by veth pairs and a bridge, over UDP; once plain, once with tc netem 20 ms delay and 5 % loss."""
+    if os.geteuid() != 0:
+        raise Skip("needs root (ip netns, tc)")
+    for tool in ("ip", "tc"):
+        if not shutil.which(tool):
+            raise Skip(f"needs '{tool}' (iproute2)")
+    (d,) = pick_domains(ARGS.index)
+    hosts = Hosts(["w", "a", "b"])
+    placement = {"w": ["world"], "a": ["agent-1", "agent-2"], "b": ["agent-3", "target-101"]}
+    report = []
+    try:
+        try:
+            hosts.up()
+        except Failure as e:
+            raise Skip(f"cannot make network namespaces here: {e}")
+        log(f"[netns] namespaces {sorted(hosts.ns.values())} + {hosts.bridge_ns}, hosts {hosts.ip}")
+        # The lossy run on the realtime clock (2x): in lockstep every lost sample holds the tick until
+        # Fast DDS repairs it, and a UAV silent for runtime.tick_deadline is declared lost.
+        for name, netem, extra in (("netns-plain", False, ()),
+                                   ("netns-netem", True, ("--set", "clock=realtime", "--set", "runtime.time_scale=2"))):
+            applied = hosts.netem(20, 5) if netem else "none"
+            log(f"[{name}] network: {applied}")
+            before = hosts.counters()
+            s, elapsed = netns_run(hosts, name, d, placement, extra)
+            after = hosts.counters()
+            traffic = {h: {k: after[h][k] - before[h][k] for k in after[h]} for h in after}
+            report.append((name, s, elapsed, traffic))
+            line = ", ".join(f"{h}: tx {t['tx_packets']} pkts / {t['tx_bytes'] / 1e6:.2f} MB, rx {t['rx_packets']} pkts"
+                             f", netem dropped {t['netem_dropped']}" for h, t in traffic.items())
+            log(f"[{name}] mission {s['outcome']} in {s['sim_time']} s simulated, {s['ticks']} ticks, "
+                f"{elapsed:.1f} s wall ({s.get('ticks_per_second', 0):.0f} ticks/s); traffic {line}")
+            if sum(t["rx_packets"] for t in traffic.values()) < s["ticks"]:
+                raise Failure(f"[{name}] expected the run's traffic on the namespaces' links (>= one packet per "
+                              f"tick), counted {traffic}")
+            if netem and sum(t["netem_dropped"] for t in traffic.values()) == 0:
+                raise Failure(f"[{name}] expected netem to drop some packets (5 % loss), counted {traffic}")
+            hosts.clear_netem()
+    finally:
+        hosts.down()
+    left = [ns for ns in sh("ip", "netns", "list").split() if ns.startswith(hosts.tag)]
+    if left:
+        raise Failure(f"expected every namespace of the test removed, left: {left}")
+    check_domain_clean(d, "the runs")
+
+
 CASES = {"echo": case_echo, "profiles": case_profiles, "discovery_server": case_discovery_server,
-         "record_replay": case_record_replay, "cyclone": case_cyclone}
+         "record_replay": case_record_replay, "cyclone": case_cyclone,
+         "netns": case_netns}
 
 
 def main():
@@ -490,6 +678,9 @@ def main():
     t0 = time.monotonic()
     try:
         CASES[ARGS.case]()
+    except Skip as e:
+        print(f"SKIP ({ARGS.case}): {e}", flush=True)
+        return SKIP
     except Failure as e:
         print(f"FAIL ({ARGS.case}, {time.monotonic() - t0:.1f} s): {e}", flush=True)
         return 1

@@ -488,7 +488,7 @@ class Hosts:
     here: nothing is added to the namespace the test runs in."""
 
     def __init__(self, names):
-        tag = f"ru{os.getpid() % 100000}"
+        tag = f"ru{os.getpid()}"  # full pid: an earlier run's leftovers are told apart by it
         self.tag = tag
         self.bridge_ns = f"{tag}br"
         self.ns = {h: f"{tag}{h}" for h in names}
@@ -617,6 +617,13 @@ def case_netns():
     for tool in ("ip", "tc"):
         if not shutil.which(tool):
             raise Skip(f"needs '{tool}' (iproute2)")
+    # Namespaces of an earlier run of this test that was killed before its clean-up (ru<pid>...,
+    # with no such process any more): removed, so that they do not pile up.
+    for ns in sh("ip", "netns", "list", check=False).split():
+        m = re.match(r"^ru(\d+)(br|w|a|b)$", ns)
+        if m and not os.path.exists(f"/proc/{m.group(1)}"):
+            log(f"[netns] removing {ns}, left by an earlier run")
+            sh("ip", "netns", "del", ns, check=False)
     (d,) = pick_domains(ARGS.index)
     hosts = Hosts(["w", "a", "b"])
     placement = {"w": ["world"], "a": ["agent-1", "agent-2"], "b": ["agent-3", "target-101"]}

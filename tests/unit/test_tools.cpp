@@ -1,0 +1,102 @@
+// The pure parts of the observation tools (deploy/tools): base64 of the CDR
+// bytes in recordings, the JSON form of samples, topic names, and a CDR
+// round trip through the type support that roundup-replay relies on.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "base64.hpp"
+#include "roundup.h"
+#include "roundupTypeObject.h"
+#include "tap.hpp"
+#include "tools.hpp"
+#include "topic_json.hpp"
+
+namespace roundup::tools {
+namespace {
+
+TEST(Base64, KnownVectorsOfRfc4648) {
+  const auto b = [](const std::string& s) { return std::vector<uint8_t>(s.begin(), s.end()); };
+  EXPECT_EQ(base64_encode(b("")), "");
+  EXPECT_EQ(base64_encode(b("f")), "Zg==");
+  EXPECT_EQ(base64_encode(b("fo")), "Zm8=");
+  EXPECT_EQ(base64_encode(b("foo")), "Zm9v");
+  EXPECT_EQ(base64_encode(b("foobar")), "Zm9vYmFy");
+  EXPECT_EQ(base64_decode("Zm9vYg=="), b("foob"));
+  EXPECT_THROW(base64_decode("Zm9v!"), std::invalid_argument);
+}
+
+TEST(Base64, RoundTripOfEveryByte) {
+  std::vector<uint8_t> all;
+  for (int i = 0; i < 256; ++i) all.push_back(static_cast<uint8_t>(i));
+  for (std::size_t n = 0; n < 8; ++n) {
+    const std::vector<uint8_t> part(all.begin(), all.end() - static_cast<long>(n));
+    EXPECT_EQ(base64_decode(base64_encode(part)), part) << n;
+  }
+}
+
+TEST(Topics, ShortAndFullNamesResolveUnknownIsNamed) {
+  EXPECT_EQ(resolve_topics({"state", "roundup/clock"}), (std::vector<std::string>{"roundup/state", "roundup/clock"}));
+  try {
+    resolve_topics({"stat"});
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'stat'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("roundup/perception"), std::string::npos);
+  }
+  const dds::TopicInfo state = dds::topic_info(dds::TopicKind::State);
+  EXPECT_EQ(state.type_name, "roundup::msg::State");
+  EXPECT_TRUE(state.keyed);
+  EXPECT_FALSE(state.reliable);
+  EXPECT_TRUE(dds::topic_info(dds::TopicKind::Event).keep_all);
+  EXPECT_TRUE(dds::topic_info(dds::TopicKind::Scenario).transient_local);
+  EXPECT_EQ(dds::topic_info(dds::TopicKind::Sensor).deadline_s, 2.0);
+}
+
+TEST(SampleJson, StateHasTheIdlFieldNames) {
+  msg::State s;
+  s.uav_id(7);
+  s.tick(42);
+  s.role(1);
+  s.position().x(1.5);
+  s.position().y(-2.25);
+  s.heading(0.5);
+  s.speed(3.0);
+  s.alive(true);
+  s.assigned_target(-1);
+  const auto j = sample_to_json(dds::TopicKind::State, &s);
+  EXPECT_EQ(j.dump(),
+            R"({"alive":true,"assigned_target":-1,"heading":0.5,"position":{"x":1.5,"y":-2.25},"role":1,)"
+            R"("speed":3.0,"tick":42,"uav_id":7})");
+  EXPECT_EQ(sample_uav_id(dds::TopicKind::State, &s), 7);
+}
+
+TEST(SampleJson, EventDetailIsEmbeddedWhenItIsJson) {
+  msg::Event e;
+  e.kind("capture");
+  e.detail(R"({"target":101})");
+  EXPECT_EQ(sample_to_json(dds::TopicKind::Event, &e)["detail"]["target"], 101);
+  e.detail("not json");
+  EXPECT_EQ(sample_to_json(dds::TopicKind::Event, &e)["detail"], "not json");
+}
+
+TEST(Cdr, ASerializedSampleDeserializesToTheSameSample) {
+  registerroundupTypes();
+  fdds::TypeSupport ts = dds::make_type_support(dds::TopicKind::Claim);
+  msg::Claim c;
+  c.uav_id(3);
+  c.tick(99);
+  c.allocation_digest(0xfeedfacecafebeefULL);
+  c.slot_position().x(12.5);
+  const std::vector<uint8_t> bytes = serialize(ts, &c);
+  ASSERT_GT(bytes.size(), 4u);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), payload.data);
+  payload.length = static_cast<uint32_t>(bytes.size());
+  msg::Claim back;
+  ASSERT_TRUE(ts->deserialize(&payload, &back));
+  EXPECT_EQ(sample_to_json(dds::TopicKind::Claim, &back), sample_to_json(dds::TopicKind::Claim, &c));
+}
+
+}  // namespace
+}  // namespace roundup::tools

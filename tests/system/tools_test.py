@@ -587,8 +587,7 @@ def netns_run(hosts, name, domain, placement, extra_world=(), timeout=120):
             for role in roles:
                 args = ["netns", "exec", hosts.ns[host], run_role, role]
                 e = dict(env, ROUNDUP_ARGS=" ".join(extra_world)) if role == "world" else env
-                procs[role] = g.add(Tool(f"{name}-{role}", "/usr/sbin/ip" if os.path.exists("/usr/sbin/ip") else
-                                         shutil.which("ip"), args, timeout, env=e))
+                procs[role] = g.add(Tool(f"{name}-{role}", shutil.which("ip"), args, timeout, env=e))
         t0 = time.monotonic()
         for role in sorted(procs, key=lambda r: r != "world"):
             procs[role].start()

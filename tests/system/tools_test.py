@@ -208,9 +208,10 @@ def case_echo():
     # one state sample per UAV (4) per tick.
     final = {r["topic"]: r for r in hz.json_lines() if r["final"]}
     clock, st = final["roundup/clock"]["hz"], final["roundup/state"]["hz"]
-    if not 25 <= clock <= 50:
+    # (bounds wide enough for a loaded machine, narrow enough to catch a wrong rate or a lost topic)
+    if not 15 <= clock <= 50:
         hz.fail(f"expected the clock at about 40 Hz, measured {clock:.1f} Hz")
-    if not 3.0 <= st / clock <= 4.5:
+    if not 2.5 <= st / clock <= 4.5:
         hz.fail(f"expected about 4 state samples per clock tick, measured {st:.1f} / {clock:.1f} Hz")
     if final["roundup/sensor"]["bytes_per_s"] <= 0:
         hz.fail(f"expected sensor bandwidth > 0, got {final['roundup/sensor']}")

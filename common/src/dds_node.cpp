@@ -1,5 +1,6 @@
 #include "roundup/common/dds_node.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
@@ -9,6 +10,8 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
+
+#include <spdlog/spdlog.h>
 
 #include "roundupPubSubTypes.h"
 #include "roundupTypeObject.h"
@@ -50,14 +53,26 @@ Duration_t to_duration(double s) {
   return Duration_t(sec, static_cast<uint32_t>((s - sec) * 1e9));
 }
 
-fdds::TypeSupport type_support(TopicKind k) {
+}  // namespace
+
+fdds::TypeSupport make_type_support(TopicKind k) {
   using namespace roundup::msg;
   switch (k) {
     case TopicKind::Scenario: return fdds::TypeSupport(new ScenarioPubSubType());
     case TopicKind::Clock: return fdds::TypeSupport(new ClockPubSubType());
     case TopicKind::Sensor: return fdds::TypeSupport(new SensorFramePubSubType());
     case TopicKind::Command: return fdds::TypeSupport(new CommandPubSubType());
-    case TopicKind::State: return fdds::TypeSupport(new StatePubSubType());
+    case TopicKind::State: {
+      // roundup/state is for observers, other DDS implementations included:
+      // Cyclone DDS 0.10 rejects the TYPE_INFORMATION parameter Fast DDS
+      // 2.9.1 puts in its endpoint announcements as malformed and ignores
+      // the endpoint, so this topic's endpoints match by type name only
+      // (docs/operations.md "Interoperability").
+      auto* t = new StatePubSubType();
+      t->auto_fill_type_information(false);
+      t->auto_fill_type_object(false);
+      return fdds::TypeSupport(t);
+    }
     case TopicKind::Perception: return fdds::TypeSupport(new PerceptionPubSubType());
     case TopicKind::Claim: return fdds::TypeSupport(new ClaimPubSubType());
     case TopicKind::Bid: return fdds::TypeSupport(new BidPubSubType());
@@ -66,6 +81,8 @@ fdds::TypeSupport type_support(TopicKind k) {
   }
   throw std::logic_error("unknown topic kind");
 }
+
+namespace {
 
 bool keyed(TopicKind k) {
   return k == TopicKind::Sensor || k == TopicKind::Command || k == TopicKind::State ||
@@ -208,9 +225,42 @@ UavIdFilterFactory& uav_id_filter_factory() {
 
 }  // namespace
 
-Node::Node(const NodeOptions& opt) : opt_(opt) {
-  registerroundupTypes();
-  fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
+
+TopicInfo topic_info(TopicKind k) {
+  const TopicQos q = topic_qos(k);
+  TopicInfo t{topic_name(k), make_type_support(k).get_type_name(), keyed(k), q.reliable, q.transient_local,
+              q.keep_all, q.depth, q.reader_depth, q.periodic ? kPeriodicDeadline : 0.0};
+  return t;
+}
+
+bool topic_kind_from_name(const std::string& name, TopicKind& k) {
+  for (TopicKind t : all_topics()) {
+    const std::string full = topic_name(t);
+    if (name == full || "roundup/" + name == full) {
+      k = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+fdds::DomainParticipantQos participant_qos(const NodeOptions& opt) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // An explicit load of the profile file, so that a bad file is an error
+  // naming it rather than a log line and the built-in defaults.
+  if (const char* file = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); file && *file) {
+    if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+      throw std::invalid_argument(std::string("cannot load the Fast DDS XML profile '") + file +
+                               "' (FASTRTPS_DEFAULT_PROFILES_FILE / --profile)");
+  }
+  // Loads the default files once and takes the default participant profile
+  // into the factory's default QoS (an explicit load alone does not, 2.9.1).
+  factory->load_profiles();
+  fdds::DomainParticipantQos pqos;
+  factory->get_default_participant_qos(pqos);
+  spdlog::debug("participant QoS: builtin transports {}, {} user transports, discovery protocol {}",
+                pqos.transport().use_builtin_transports, pqos.transport().user_transports.size(),
+                static_cast<int>(pqos.wire_protocol().builtin.discovery_config.discoveryProtocol));
   pqos.name(opt.name);
   auto& disc = pqos.wire_protocol().builtin.discovery_config;
   // Short lease so that a killed peer is dropped in ~lease_s (DESIGN.md).
@@ -218,6 +268,12 @@ Node::Node(const NodeOptions& opt) : opt_(opt) {
   disc.leaseDuration_announcementperiod = to_duration(opt.lease_s / 3.0);
   disc.initial_announcements.count = 10;
   disc.initial_announcements.period = to_duration(0.05);
+  return pqos;
+}
+
+Node::Node(const NodeOptions& opt) : opt_(opt) {
+  registerroundupTypes();
+  const fdds::DomainParticipantQos pqos = participant_qos(opt);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       opt.domain, pqos, this, fdds::StatusMask::none());
   if (!participant_)
@@ -251,7 +307,7 @@ Node::~Node() {
 fdds::Topic* Node::topic(TopicKind k) {
   auto it = topics_.find(k);
   if (it != topics_.end()) return it->second;
-  fdds::TypeSupport ts = type_support(k);
+  fdds::TypeSupport ts = make_type_support(k);
   if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(std::string("cannot register the type of ") + topic_name(k));
   fdds::Topic* t = participant_->create_topic(topic_name(k), ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
@@ -267,6 +323,12 @@ fdds::DataWriter* Node::writer(TopicKind k) {
   fdds::DataWriterQos wqos = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(wqos, q, opt_.max_uavs, keyed(k), q.depth);
   wqos.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  // A reliable writer announces what it has every 0.2 s (Fast DDS default:
+  // 3 s), so a sample lost on the network is repaired within a fraction of
+  // a second instead of seconds: on a lossy link (the netns test, 5 % loss)
+  // the last clock of a run otherwise missed the world's 2 s wait for its
+  // acknowledgement and the UAV processes saw the world vanish (exit 4).
+  wqos.reliable_writer_qos().times.heartbeatPeriod = to_duration(0.2);
   fdds::DataWriter* w = publisher_->create_datawriter(topic(k), wqos);
   if (!w) throw std::runtime_error(std::string("cannot create a writer on ") + topic_name(k));
   writers_[k] = w;

@@ -72,7 +72,23 @@ json to_json(const m::Claim& c) {
           {"slot", c.slot()},
           {"slot_position", vec(c.slot_position())},
           {"cost", c.cost()},
-          {"escape_mode", c.escape_mode()}};
+          {"escape_mode", c.escape_mode()},
+          {"conflicts_resolved", c.conflicts_resolved()},
+          {"auction_round", c.auction_round()},
+          {"auction_bids", c.auction_bids()},
+          {"candidates", [&] {
+             json a = json::array();
+             for (const auto& s : c.candidates()) a.push_back({{"cluster", s.cluster()}, {"slot", s.slot()}, {"cost", s.cost()}});
+             return a;
+           }()},
+          {"change_reason", c.change_reason().to_string()}};
+}
+
+json to_json(const m::Bid& b) {
+  json prices = json::array();
+  for (const auto& p : b.prices()) prices.push_back({{"cluster", p.cluster()}, {"slot", p.slot()}, {"price", p.price()}});
+  return {{"uav_id", b.uav_id()}, {"tick", b.tick()},   {"layout", b.layout()}, {"round", b.round()},
+          {"cluster", b.cluster()}, {"slot", b.slot()}, {"price", b.price()},   {"prices", prices}};
 }
 
 json to_json(const m::Event& e) {
@@ -104,6 +120,7 @@ json sample_to_json(dds::TopicKind k, const void* p) {
     case K::State: return to_json(*static_cast<const m::State*>(p));
     case K::Perception: return to_json(*static_cast<const m::Perception*>(p));
     case K::Claim: return to_json(*static_cast<const m::Claim*>(p));
+    case K::Bid: return to_json(*static_cast<const m::Bid*>(p));
     case K::Event: return to_json(*static_cast<const m::Event*>(p));
     case K::Status: return to_json(*static_cast<const m::Status*>(p));
   }
@@ -118,6 +135,7 @@ int sample_uav_id(dds::TopicKind k, const void* p) {
     case K::State: return static_cast<const m::State*>(p)->uav_id();
     case K::Perception: return static_cast<const m::Perception*>(p)->uav_id();
     case K::Claim: return static_cast<const m::Claim*>(p)->uav_id();
+    case K::Bid: return static_cast<const m::Bid*>(p)->uav_id();
     case K::Event: return static_cast<const m::Event*>(p)->uav_id();
     default: return -1;
   }

@@ -25,9 +25,9 @@ import launch_test as lt
 from launch_test import Failure, Launch, log, pick_domains, remove_stale_shm, shm_port_files, tail
 
 ARGS = None
-TOPICS = ("scenario", "clock", "sensor", "command", "state", "perception", "claim", "event", "status")
+TOPICS = ("scenario", "clock", "sensor", "command", "state", "perception", "claim", "bid", "event", "status")
 TYPES = {"scenario": "Scenario", "clock": "Clock", "sensor": "SensorFrame", "command": "Command",
-         "state": "State", "perception": "Perception", "claim": "Claim", "event": "Event", "status": "Status"}
+         "state": "State", "perception": "Perception", "claim": "Claim", "bid": "Bid", "event": "Event", "status": "Status"}
 
 
 class Tool:

@@ -5,13 +5,14 @@
 #
 #   deploy/study.sh [OUT]          (default OUT = runs/study; needs a build)
 #   SEEDS=20 ROBUST_SEEDS=10 deploy/study.sh runs/quick
+#   ROUNDUP_BIN=DIR deploy/study.sh   (binaries from DIR instead of build/bin)
 #
 # Writes OUT/{main,smoothing,robustness}/{results.csv,results.md,success.svg}
 # and OUT/figures/<scenario>/ (a roundup-sim run with its trajectories and
 # snapshots) plus PNGs of both figures next to the SVGs (rsvg-convert).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bin=build/bin
+bin=${ROUNDUP_BIN:-build/bin}
 out=${1:-runs/study}
 seeds=${SEEDS:-100}
 robust_seeds=${ROBUST_SEEDS:-30}

@@ -22,7 +22,7 @@ SCENARIOS = [f"{e}-{o}" for e in ("dispersed", "formation", "group")
 
 def run(sim, scenario, seed, extra):
     path = os.path.join(ROOT, "deploy", "scenarios", scenario + ".yaml")
-    r = subprocess.run([sim, path, "--seed", str(seed)] + extra, capture_output=True, text=True,
+    r = subprocess.run([sim, path, "--seed", str(seed), "--no-out"] + extra, capture_output=True, text=True,
                        timeout=600)
     try:
         j = json.loads(r.stdout)

@@ -489,8 +489,9 @@ def case_auction():
 def case_equivalence():
     """roundup-sim and roundup-launch (lockstep) give the same run."""
     (d,) = pick_domains(ARGS.index)
-    for tag, scen, extra in (("smoke", "smoke.yaml", []), ("formation-free-seed2", "formation-free.yaml",
-                                                          ["--seed", "2"])):
+    for tag, scen, extra in (("smoke", "smoke.yaml", []),
+                             ("formation-free-seed2", "formation-free.yaml", ["--seed", "2"]),
+                             ("group-mixed-seed3-auction", "group-mixed.yaml", ["--seed", "3", "--method", "auction"])):
         sim_out = run_sim(f"equiv-{tag}-sim", scenario(scen), extra)
         run = Launch(f"equiv-{tag}-launch", scenario(scen), d, extra).start()
         run.wait()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <spdlog/spdlog.h>
@@ -63,8 +64,20 @@ int AgentApp::run() {
   spec.timeout_s = opt_.startup_timeout;
   // Every mission UAV's perception/claim (its own included), the world's
   // sensor and clock writers, and the world's command reader.
+  // A process that starts during a run (a restart) needs only the mission
+  // UAVs still live: the newest clock tells which (itself counted).
+  std::optional<std::vector<int>> running_live;
+  std::vector<msg::Clock> early_clock;
   spec.discovered = [&](const dds::ScenarioInfo& s) {
-    const int n = s.params.uav.count;
+    early_clock.clear();
+    dds::take_all(clock_r, early_clock);
+    for (const auto& c : early_clock)
+      if (!c.finished()) running_live = std::vector<int>(c.live_ids().begin(), c.live_ids().end());
+    int n = s.params.uav.count;
+    if (running_live) {
+      n = 1;
+      for (int id : *running_live) n += (id != opt_.id && !is_target_id(id)) ? 1 : 0;
+    }
     return dds::matched(perception_r) >= n && dds::matched(claim_r) >= n && dds::matched(perception_w) >= n &&
            dds::matched(claim_w) >= n && dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 &&
            dds::matched(command_w) >= 1;
@@ -77,6 +90,7 @@ int AgentApp::run() {
   const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
   if (!joined.info) return joined.exit_code;
   const Params& p = joined.info->params;
+  if (running_live) spdlog::info("joined a run under way (a restart): {} UAVs live", running_live->size());
 
   AgentCore core(opt_.id, p);
   std::map<int64_t, std::vector<int>> clocks;  // tick -> live ids
@@ -85,6 +99,24 @@ int AgentApp::run() {
   std::map<int, ByTick<Claim>> claims;
   std::set<int> warned_late;
   bool finished = false;
+  // The world's roster changes, as every survivor sees them (the clock's
+  // live ids): logged once per change, the allocation follows at once.
+  std::vector<int> last_live;
+  int64_t last_live_tick = -1;
+  const auto log_live_changes = [&](int64_t tick, const std::vector<int>& live) {
+    if (tick <= last_live_tick) return;
+    if (last_live_tick >= 0) {
+      for (int id : last_live)
+        if (!std::binary_search(live.begin(), live.end(), id))
+          spdlog::warn("tick {}: uav {} is no longer live (declared lost by the world); allocating without it",
+                       tick, id);
+      for (int id : live)
+        if (!std::binary_search(last_live.begin(), last_live.end(), id))
+          spdlog::info("tick {}: uav {} is live again; allocating with it", tick, id);
+    }
+    last_live = live;
+    last_live_tick = tick;
+  };
   std::optional<steady::time_point> world_lost_at;
   steady::time_point frame_arrived{};  // when the oldest pending frame arrived
   std::vector<double> compute_ms;
@@ -115,7 +147,9 @@ int AgentApp::run() {
     dds::take_all(claim_r, claim_in);
     for (const auto& c : clock_in) {
       if (c.finished()) finished = true;
-      clocks[c.tick()] = std::vector<int>(c.live_ids().begin(), c.live_ids().end());
+      std::vector<int> live(c.live_ids().begin(), c.live_ids().end());
+      if (!c.finished()) log_live_changes(c.tick(), live);
+      clocks[c.tick()] = std::move(live);
       while (clocks.size() > 8) clocks.erase(clocks.begin());
     }
     for (const auto& m : sensor_in) {
@@ -139,7 +173,8 @@ int AgentApp::run() {
     }
     if (world_lost_at &&
         std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
-      spdlog::error("no world for {:.1f} s: exiting", opt_.world_lost_exit);
+      spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,
+                    static_cast<int>(kExitPeerLost));
       return kExitPeerLost;
     }
 
@@ -156,8 +191,11 @@ int AgentApp::run() {
         // Lockstep: wait for every live peer's tick k-1 messages, at most peer_wait.
         bool complete = true;
         if (lockstep && k > 0) {
+          // Peers live at k-1 too: one that rejoined at k sent nothing for k-1.
+          const auto prev = clocks.find(k - 1);
           for (int id : live) {
             if (id == opt_.id || is_target_id(id)) continue;
+            if (prev != clocks.end() && !std::binary_search(prev->second.begin(), prev->second.end(), id)) continue;
             if (!perceptions[id].at(k - 1) || !claims[id].at(k - 1)) complete = false;
           }
         }

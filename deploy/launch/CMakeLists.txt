@@ -1,7 +1,8 @@
 # roundup-launch: spawns and supervises the processes of one run.
-add_library(roundup_launch_lib STATIC launcher.cpp)
+add_library(roundup_launch_lib STATIC launcher.cpp faults.cpp fault_log.cpp)
 target_include_directories(roundup_launch_lib PUBLIC .)
-target_link_libraries(roundup_launch_lib PUBLIC roundup_dds PRIVATE nlohmann_json::nlohmann_json)
+# roundup_world_core: the launcher checks that the starts fit before spawning.
+target_link_libraries(roundup_launch_lib PUBLIC roundup_dds PRIVATE roundup_world_core nlohmann_json::nlohmann_json)
 roundup_warnings(roundup_launch_lib)
 
 add_executable(roundup-launch launch_main.cpp)

@@ -2,6 +2,9 @@
 // launcher.cpp.
 #include <signal.h>
 
+#include <iostream>
+#include <stdexcept>
+
 #include <CLI/CLI.hpp>
 
 #include "launcher.hpp"
@@ -30,11 +33,32 @@ int main(int argc, char** argv) {
   app.add_flag("--bench", opt.bench, "print ticks/s, discovery time, CPU and peak memory per process");
   app.add_flag("--quiet", opt.quiet, "no progress line");
   app.add_option("--bin-dir", opt.bin_dir, "folder of roundup-world/-agent/-target (default: next to this)");
+  std::vector<std::string> kills, terms, restarts;
+  app.add_option("--kill", kills, "SIGKILL a process at simulated time T: ROLE:ID@T, ROLE agent|target|world "
+                                  "(world@T), repeatable");
+  app.add_option("--term", terms, "SIGTERM a process at simulated time T: ROLE:ID@T, repeatable");
+  app.add_option("--restart", restarts, "start a killed/terminated process again at simulated time T: "
+                                        "ROLE:ID@T, repeatable");
+  app.add_option("--chaos", opt.chaos, "N random mission-agent kills during the run (times in [0.1, 0.5] t_max)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--chaos-seed", opt.chaos_seed, "seed of --chaos (the same seed gives the same kills)");
+  app.add_option("--world-lost-wait", opt.world_lost_wait,
+                 "after the world died: seconds the others have to exit by themselves")
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : roundup::launch::kLaunchBadInput;
+  }
+  try {
+    using roundup::launch::Fault;
+    for (const auto& k : kills) opt.faults.push_back(roundup::launch::parse_fault(Fault::Kill, k));
+    for (const auto& k : terms) opt.faults.push_back(roundup::launch::parse_fault(Fault::Term, k));
+    for (const auto& k : restarts) opt.faults.push_back(roundup::launch::parse_fault(Fault::Restart, k));
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "roundup-launch: error: " << e.what() << "\n";
+    return roundup::launch::kLaunchBadInput;
   }
   if (*seed_opt) opt.seed = seed;
   if (*method_opt) opt.method = method;

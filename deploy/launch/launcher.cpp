@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iomanip>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -23,7 +24,10 @@
 #include "roundup.h"
 #include "roundup/common/dds_convert.hpp"
 #include "roundup/common/dds_node.hpp"
+#include "roundup/common/process.hpp"
 #include "roundup/common/scenario.hpp"
+#include "roundup/world/world.hpp"
+#include "fault_log.hpp"
 
 namespace roundup::launch {
 
@@ -37,9 +41,12 @@ std::atomic<bool> g_stop{false};
 struct Child {
   std::string name;   // "world", "agent 3", "target 101"
   std::string log;    // its log file
+  std::vector<std::string> argv;
   pid_t pid = -1;
   bool running = false;
   bool stopped_by_us = false;
+  bool injected = false;  // killed or terminated by an injected fault: not a crash
+  bool replaced = false;  // a later --restart runs in its place
   int exit_code = -1; // when it exited normally
   int signal = 0;     // when it was killed by a signal
   double cpu_s = 0;
@@ -190,6 +197,22 @@ int launch(const LaunchOptions& opt) {
     std::cerr << "roundup-launch: error: " << e.what() << "\n";
     return kLaunchBadInput;
   }
+  // The starts must fit (the world would fail the same way after the spawn).
+  try {
+    world::World placement(p);
+  } catch (const std::exception& e) {
+    std::cerr << "roundup-launch: error: " << opt.scenario << ": " << e.what() << "\n";
+    return kLaunchBadInput;
+  }
+  std::vector<Fault> faults = opt.faults;
+  try {
+    const auto chaos = chaos_faults(opt.chaos, opt.chaos_seed, p);
+    faults.insert(faults.end(), chaos.begin(), chaos.end());
+    faults = check_faults(faults, p);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "roundup-launch: error: " << e.what() << "\n";
+    return kLaunchBadInput;
+  }
   const std::string out_dir = opt.out_dir.empty()
                                   ? "runs/" + p.name + "-seed" + std::to_string(p.seed) + "-" + to_string(p.method)
                                   : opt.out_dir;
@@ -213,15 +236,25 @@ int launch(const LaunchOptions& opt) {
       return kLaunchCrashed;
     }
 
-  // 2. The launcher's own participant: it reads the status for progress.
+  // 2. The launcher's own participant: it reads the status for progress and,
+  // when faults are planned, the clock (to inject them at their sim time,
+  // and to see when the world declares a UAV lost) and the claims (to see
+  // when the allocation agrees again).
   dds::NodeOptions no;
   no.domain = opt.domain;
   no.name = dds::participant_name("launch");
   std::unique_ptr<dds::Node> node;
   dds::fdds::DataReader* status_r = nullptr;
+  dds::fdds::DataReader* clock_r = nullptr;
+  dds::fdds::DataReader* claim_r = nullptr;
   try {
     node = std::make_unique<dds::Node>(no);
     status_r = node->reader(dds::TopicKind::Status);
+    if (!faults.empty()) {
+      clock_r = node->reader(dds::TopicKind::Clock);
+      claim_r = node->reader(dds::TopicKind::Claim);
+      node->set_wakeup(claim_r, false);
+    }
   } catch (const std::exception& e) {
     std::cerr << "roundup-launch: error: " << e.what() << "\n";
     return kLaunchCrashed;
@@ -231,12 +264,16 @@ int launch(const LaunchOptions& opt) {
   std::vector<Child> children;
   const std::string dom = std::to_string(opt.domain);
   const std::string timeout = std::to_string(opt.startup_timeout);
+  const auto start_child = [&](Child& c) {
+    c.pid = spawn(c.argv, c.log);
+    c.running = c.pid > 0;
+  };
   const auto add = [&](const std::string& name, const std::string& file, std::vector<std::string> argv) {
     Child c;
     c.name = name;
     c.log = (fs::path(out_dir) / "logs" / (file + ".log")).string();
-    c.pid = spawn(argv, c.log);
-    c.running = c.pid > 0;
+    c.argv = std::move(argv);
+    start_child(c);
     children.push_back(c);
   };
   const auto t_launch = steady::now();
@@ -257,8 +294,15 @@ int launch(const LaunchOptions& opt) {
             << "  processes:";
   for (const auto& c : children) std::cerr << " " << c.name << "=" << c.pid;
   std::cerr << "\n  output: " << out_dir << "\n";
+  if (!faults.empty()) {
+    std::cerr << "  faults:";
+    for (const auto& f : faults)
+      std::cerr << " " << to_string(f.kind) << " " << process_name(f) << " @ " << f.at_s << " s"
+                << (f.chaos ? " (chaos)" : "");
+    std::cerr << "\n";
+  }
 
-  // 4. Supervise until the world exits (or Ctrl-C).
+  // 4. Supervise until the world exits (or Ctrl-C), injecting the faults.
   const bool tty = isatty(2);
   double first_status_s = -1;
   Status last;
@@ -266,11 +310,53 @@ int launch(const LaunchOptions& opt) {
   bool crashed = false;
   auto last_print = steady::now();
   std::vector<msg::Status> in;
-  Child& world = children.front();
-  while (world.running) {
+  std::vector<msg::Clock> clock_in;
+  std::vector<msg::Claim> claim_in;
+  const std::size_t world_i = 0;  // children[0]; an index, since restarts append
+  FaultLog flog(p);
+  std::size_t next_fault = 0;
+  int64_t tick_seen = -1;
+  const auto find_child = [&](const std::string& name) -> Child* {
+    for (auto it = children.rbegin(); it != children.rend(); ++it)
+      if (it->name == name && !it->replaced) return &*it;
+    return nullptr;
+  };
+  const auto inject = [&](const Fault& f) {
+    FaultRecord rec;
+    rec.fault = f;
+    rec.tick = tick_seen;
+    rec.wall = steady::now();
+    Child* c = find_child(process_name(f));
+    if (f.kind == Fault::Restart) {
+      if (c) {
+        c->replaced = true;
+        Child n;
+        n.name = c->name;
+        n.argv = c->argv;
+        const std::string base = fs::path(c->log).stem().string();
+        const std::string stem = base.substr(0, base.find(".restart"));
+        n.log = (fs::path(out_dir) / "logs" / (stem + ".restart" + std::to_string(flog.restarts(n.name) + 1) + ".log"))
+                    .string();
+        start_child(n);
+        rec.pid = n.pid;
+        children.push_back(n);
+      }
+    } else if (c && c->running) {
+      kill(c->pid, f.kind == Fault::Kill ? SIGKILL : SIGTERM);
+      c->injected = true;
+      rec.pid = c->pid;
+    }
+    std::cerr << (tty ? "\n" : "") << "roundup-launch: fault: " << to_string(f.kind) << " " << process_name(f)
+              << " (pid " << rec.pid << ") at t = " << std::fixed << std::setprecision(1)
+              << static_cast<double>(std::max<int64_t>(tick_seen, 0)) * p.time.dt << " s (tick " << tick_seen
+              << ")" << std::defaultfloat << "\n";
+    flog.injected(rec);
+  };
+  while (children[world_i].running) {
     if (g_stop.load()) {
       std::cerr << "\nroundup-launch: interrupted, stopping every process\n";
       // The world first, so that it can still write the outputs.
+      Child& world = children[world_i];
       kill(world.pid, SIGTERM);
       world.stopped_by_us = true;
       const auto until = steady::now() + std::chrono::seconds(5);
@@ -288,12 +374,33 @@ int launch(const LaunchOptions& opt) {
       have_status = true;
       if (first_status_s < 0) first_status_s = std::chrono::duration<double>(steady::now() - t_launch).count();
     }
-    for (auto& c : children) {
-      if (reap(c, false) && &c != &world && !c.stopped_by_us && (c.signal || c.exit_code != 0)) {
-        crashed = true;
-        std::cerr << (tty ? "\n" : "") << "roundup-launch: " << c.name << " (pid " << c.pid << ") "
-                  << describe_exit(c) << " during the run; its log " << c.log << " ends with:\n"
-                  << tail(c.log, 5);
+    if (clock_r) {
+      clock_in.clear();
+      claim_in.clear();
+      dds::take_all(clock_r, clock_in);
+      dds::take_all(claim_r, claim_in);
+      const auto now = steady::now();
+      for (const auto& c : clock_in) {
+        if (c.finished()) continue;
+        tick_seen = std::max<int64_t>(tick_seen, c.tick());
+        flog.clock(c.tick(), std::vector<int>(c.live_ids().begin(), c.live_ids().end()), now);
+      }
+      for (const auto& c : claim_in) flog.claim(c.uav_id(), c.tick(), c.allocation_digest(), c.target_id());
+      // A fault at T is injected once the clock has passed T.
+      while (next_fault < faults.size() && tick_seen >= 0 &&
+             static_cast<double>(tick_seen) * p.time.dt >= faults[next_fault].at_s - 1e-9)
+        inject(faults[next_fault++]);
+    }
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      Child& c = children[i];
+      if (reap(c, false)) {
+        flog.exited(c.name, c.pid, steady::now());
+        if (i != world_i && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0)) {
+          crashed = true;
+          std::cerr << (tty ? "\n" : "") << "roundup-launch: " << c.name << " (pid " << c.pid << ") "
+                    << describe_exit(c) << " during the run; its log " << c.log << " ends with:\n"
+                    << tail(c.log, 5);
+        }
       }
     }
     if (!opt.quiet && have_status &&
@@ -308,16 +415,33 @@ int launch(const LaunchOptions& opt) {
     }
   }
   if (tty && !opt.quiet) std::cerr << "\n";
-  if (world.running) stop_all(children, 2.0);  // interrupted and the world did not stop in time
-  // Agents and targets exit by themselves when the world ends the run.
-  const auto until = steady::now() + std::chrono::seconds(3);
+  if (children[world_i].running) stop_all(children, 2.0);  // interrupted and the world did not stop in time
+  Child& world = children[world_i];
+  const bool world_injected = world.injected;
+  const auto t_world_end = steady::now();
+  // Agents and targets exit by themselves when the world ends the run; when
+  // the world died, once they noticed (lease) and waited --world-lost-exit.
+  const auto until = steady::now() + std::chrono::duration<double>(world_injected ? opt.world_lost_wait : 3.0);
   for (bool any = true; any && steady::now() < until;) {
     any = false;
     for (auto& c : children) {
-      reap(c, false);
+      if (reap(c, false)) flog.exited(c.name, c.pid, steady::now());
       any = any || c.running;
     }
     if (any) usleep(20000);
+  }
+  if (world_injected) {
+    std::cerr << "roundup-launch: the world was " << (world.signal == SIGKILL ? "killed" : "terminated")
+              << " by an injected fault; the other processes:\n";
+    for (auto& c : children) {
+      if (&c == &world || c.replaced || c.injected) continue;
+      if (c.running)
+        std::cerr << "  " << c.name << " still running after " << opt.world_lost_wait << " s: stopping it\n";
+      else
+        std::cerr << "  " << c.name << " exited by itself, " << describe_exit(c) << ", "
+                  << std::fixed << std::setprecision(1) << flog.exit_after(c.name, c.pid, t_world_end)
+                  << std::defaultfloat << " s after the world\n";
+    }
   }
   stop_all(children, 2.0);
   node.reset();
@@ -326,13 +450,16 @@ int launch(const LaunchOptions& opt) {
 
   // 5. Outcome.
   for (auto& c : children)
-    if (&c != &world && !c.stopped_by_us && (c.signal || c.exit_code != 0) && !crashed) {
+    if (&c != &world && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0) && !crashed &&
+        !(world_injected && c.exit_code == kExitPeerLost)) {
       crashed = true;
       std::cerr << "roundup-launch: " << c.name << " " << describe_exit(c) << "; see " << c.log << "\n"
                 << tail(c.log, 5);
     }
   int code = kLaunchFailed;
-  if (world.signal || (world.exit_code != 0 && world.exit_code != 1)) {
+  if (world_injected) {
+    code = kLaunchFailed;  // no outcome: the mission did not succeed
+  } else if (world.signal || (world.exit_code != 0 && world.exit_code != 1)) {
     std::cerr << "roundup-launch: the world " << describe_exit(world) << "; its log " << world.log
               << " ends with:\n"
               << tail(world.log, 8);
@@ -342,6 +469,13 @@ int launch(const LaunchOptions& opt) {
   }
   if (g_stop.load() && code == kLaunchSuccess) code = kLaunchFailed;
   if (crashed && code != kLaunchBadInput) code = kLaunchCrashed;
+
+  if (!faults.empty()) {
+    std::vector<ChildExit> exits;
+    for (const auto& c : children)
+      exits.push_back(ChildExit{c.name, c.pid, c.running, c.exit_code, c.signal, c.injected, c.replaced});
+    flog.write(out_dir, faults, exits, world_injected, next_fault);
+  }
 
   const fs::path summary_path = fs::path(out_dir) / "summary.json";
   nlohmann::json summary;
@@ -362,6 +496,13 @@ int launch(const LaunchOptions& opt) {
     };
     std::cout << "mission " << (summary.value("success", false) ? "SUCCEEDED" : "FAILED");
     if (summary.contains("outcome")) std::cout << " (" << summary["outcome"].get<std::string>() << ")";
+    if (summary.contains("fault_summary")) {
+      const auto& fsum = summary["fault_summary"];
+      std::cout << "\n  faults: " << fsum.value("injected", 0) << " injected, UAVs lost "
+                << fsum.value("uavs_lost", 0) << ", max detection " << fsum["max_detection_wall_s"].dump()
+                << " s wall / " << fsum["max_detection_latency_s"].dump() << " s sim, re-agreed within "
+                << fsum["max_realloc_ticks"].dump() << " ticks";
+    }
     std::cout << "\n  time to roundup: " << num("time_to_roundup") << " s"
               << "   simulated: " << num("sim_time") << " s in " << num("wall_time_s") << " s wall ("
               << num("ticks_per_second") << " ticks/s)\n";

@@ -3,9 +3,12 @@
 // cleanly at the end or on Ctrl-C, and reports the outcome.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "faults.hpp"
 
 namespace roundup::launch {
 
@@ -29,6 +32,13 @@ struct LaunchOptions {
   bool quiet = false;                   ///< no progress line
   double startup_timeout = 30.0;
   std::string bin_dir;                  ///< where the roundup-* binaries are ("" = next to this one)
+  std::vector<Fault> faults;            ///< --kill / --term / --restart
+  int chaos = 0;                        ///< --chaos N: random mission-agent kills
+  uint64_t chaos_seed = 1;              ///< --chaos-seed S
+  /// After the world is gone: how long the agents and targets have to notice
+  /// (participant lease) and exit by themselves (their --world-lost-exit)
+  /// before the launcher stops them.
+  double world_lost_wait = 10.0;
 };
 
 /// Runs one mission; returns a LaunchExit code.

@@ -69,7 +69,8 @@ int TargetApp::run() {
       }
     if (world_lost_at &&
         std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
-      spdlog::error("no world for {:.1f} s: exiting", opt_.world_lost_exit);
+      spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,
+                    static_cast<int>(kExitPeerLost));
       return kExitPeerLost;
     }
     if (sensor_in.empty()) node.wait(std::chrono::milliseconds(100));

@@ -815,6 +815,26 @@ void World::emit(int64_t tick, const std::string& kind, int uav_id, const std::s
 
 // --- inputs besides commands --------------------------------------------------
 
+bool World::rejoin(int id, const std::string& reason) {
+  Impl& im = *impl_;
+  const auto it = im.index.find(id);
+  if (it == im.index.end() || finished()) return false;
+  Body& b = bodies_[it->second];
+  if (!b.lost || b.landed) return false;
+  const bool was_removed = !b.alive;
+  b.lost = false;
+  b.alive = true;
+  b.speed = 0;
+  b.omega = 0;
+  im.held.erase(id);  // no old command is held for it
+  im.lost_tick.erase(id);
+  im.removed_ids.erase(std::remove(im.removed_ids.begin(), im.removed_ids.end(), id), im.removed_ids.end());
+  emit(tick_, "uav_rejoined", id,
+       json{{"role", role_name(b.role)}, {"reason", reason}, {"was_removed", was_removed},
+            {"x", r3(b.position.x())}, {"y", r3(b.position.y())}}.dump());
+  return true;
+}
+
 void World::mark_lost(int id, const std::string& reason) {
   Impl& im = *impl_;
   const auto it = im.index.find(id);

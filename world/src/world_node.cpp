@@ -103,7 +103,8 @@ int WorldApp::run() {
       event_w->write(&em);
       ++samples_out;
       if (e.kind == "capture" || e.kind == "collision" || e.kind == "uav_lost" || e.kind == "mission_end" ||
-          e.kind == "target_landed" || e.kind == "capture_lost")
+          e.kind == "target_landed" || e.kind == "capture_lost" || e.kind == "uav_rejoined" ||
+          e.kind == "uav_removed")
         spdlog::info("t={:.1f} s {}{}: {}", static_cast<double>(e.sim_time_ns) * 1e-9, e.kind,
                      e.uav_id >= 0 ? " uav " + std::to_string(e.uav_id) : std::string(), e.detail);
     }
@@ -187,6 +188,12 @@ int WorldApp::run() {
       samples_in += dds::take_all(command_r, cmd_in) + dds::take_all(claim_r, claim_in);
       for (const auto& c : claim_in) pending_claims.push_back(dds::from_msg(c));
       for (const auto& c : cmd_in) {
+        if (c.tick() == -1) {  // a hello during the run: a restarted process rejoins
+          if (roster_ids.count(c.uav_id()) && world.rejoin(c.uav_id(), "its process started again"))
+            spdlog::info("t={:.1f} s uav {} rejoined (its process started again); live from tick {}",
+                         world.time(), c.uav_id(), world.tick() + 1);
+          continue;
+        }
         const Command cmd = dds::from_msg(c);
         if (lockstep && cmd.tick == world.tick()) cmds[cmd.uav_id] = cmd;
         if (!lockstep && cmd.tick >= 0) latest[cmd.uav_id] = cmd;
@@ -194,8 +201,10 @@ int WorldApp::run() {
       handle_peers();
       if (lockstep) {
         bool all = true;
+        // Only the UAVs sensed this tick: one that rejoined meanwhile
+        // has no frame of this tick yet.
         for (int id : world.live_ids())
-          if (!cmds.count(id)) all = false;
+          if (expected.count(id) && !cmds.count(id)) all = false;
         if (all) break;
       }
       const auto now = steady::now();
@@ -205,7 +214,7 @@ int WorldApp::run() {
     if (stop_.load()) break;
     if (lockstep) {
       for (int id : world.live_ids())
-        if (!cmds.count(id))
+        if (expected.count(id) && !cmds.count(id))
           world.mark_lost(id, "no command for tick " + std::to_string(world.tick()) + " within " +
                                   fmt::format("{:.1f}", p.runtime.tick_deadline) + " s");
       wait_ms.push_back(std::chrono::duration<double, std::milli>(steady::now() - t_wait).count());

@@ -98,6 +98,11 @@ class World {
   /// Declare a UAV's process lost (it hovers, removed after
   /// runtime.lost_remove_after seconds).
   void mark_lost(int id, const std::string& reason);
+  /// A lost UAV's process is back (a restart): it is live again from the
+  /// next tick, where it hovers (or, if it was removed already, where it
+  /// was removed). Returns false (and does nothing) if `id` is not lost or
+  /// the mission has ended.
+  bool rejoin(int id, const std::string& reason);
 
   bool finished() const { return state_ == MissionState::Succeeded || state_ == MissionState::Failed; }
   MissionState state() const { return state_; }

@@ -106,7 +106,12 @@ std::vector<Fault> check_faults(std::vector<Fault> faults, const Params& p) {
   return faults;
 }
 
-std::vector<Fault> chaos_faults(int n, uint64_t seed, const Params& p) {
+std::vector<Fault> chaos_faults(int n, uint64_t seed, const Params& p, double from_s, double to_s) {
+  if (from_s < 0) from_s = 0.1 * p.time.t_max;
+  if (to_s < 0) to_s = 0.25 * p.time.t_max;
+  if (!(from_s <= to_s) || to_s >= p.time.t_max)
+    throw std::invalid_argument("--chaos-window " + num(from_s) + ":" + num(to_s) +
+                                ": expected FROM <= TO in [0, time.t_max = " + num(p.time.t_max) + ") s");
   if (n < 0 || n > p.uav.count)
     throw std::invalid_argument("--chaos " + std::to_string(n) + ": must be in [0, uav.count = " +
                                 std::to_string(p.uav.count) + "]");
@@ -123,7 +128,7 @@ std::vector<Fault> chaos_faults(int n, uint64_t seed, const Params& p) {
     f.role = "agent";
     f.id = ids[k];
     // Whole ticks, so that the plan prints and replays exactly.
-    const double t = rng.uniform(0.1, 0.5) * p.time.t_max;
+    const double t = rng.uniform(from_s, to_s);
     f.at_s = std::round(t / p.time.dt) * p.time.dt;
     f.chaos = true;
     out.push_back(f);

@@ -35,9 +35,10 @@ Fault parse_fault(Fault::Kind kind, const std::string& spec);
 /// Returns the faults sorted by time (stable: same-time faults keep their order).
 std::vector<Fault> check_faults(std::vector<Fault> faults, const Params& p);
 
-/// `n` kills of distinct mission agents at times uniform in
-/// [0.1, 0.5] * time.t_max, reproducible from `seed` (roundup::Rng). Throws
-/// std::invalid_argument if n exceeds the number of mission UAVs.
-std::vector<Fault> chaos_faults(int n, uint64_t seed, const Params& p);
+/// `n` kills of distinct mission agents at times uniform in [from_s, to_s]
+/// (rounded to whole ticks; from_s/to_s < 0: 0.1 and 0.25 * time.t_max),
+/// reproducible from `seed` (roundup::Rng). Throws std::invalid_argument if
+/// n exceeds the number of mission UAVs or the window is not in [0, t_max).
+std::vector<Fault> chaos_faults(int n, uint64_t seed, const Params& p, double from_s = -1, double to_s = -1);
 
 }  // namespace roundup::launch

@@ -39,9 +39,13 @@ int main(int argc, char** argv) {
   app.add_option("--term", terms, "SIGTERM a process at simulated time T: ROLE:ID@T, repeatable");
   app.add_option("--restart", restarts, "start a killed/terminated process again at simulated time T: "
                                         "ROLE:ID@T, repeatable");
-  app.add_option("--chaos", opt.chaos, "N random mission-agent kills during the run (times in [0.1, 0.5] t_max)")
+  app.add_option("--chaos", opt.chaos, "N random mission-agent kills during the run (see --chaos-window)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--chaos-seed", opt.chaos_seed, "seed of --chaos (the same seed gives the same kills)");
+  std::string window;
+  app.add_option("--chaos-window", window, "FROM:TO simulated seconds of the --chaos kills "
+                                           "(default 0.1:0.25 x time.t_max)");
+  app.add_flag("--plan", opt.plan_only, "check the scenario and the faults, print the fault plan, spawn nothing");
   app.add_option("--world-lost-wait", opt.world_lost_wait,
                  "after the world died: seconds the others have to exit by themselves")
       ->check(CLI::PositiveNumber);
@@ -59,6 +63,21 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "roundup-launch: error: " << e.what() << "\n";
     return roundup::launch::kLaunchBadInput;
+  }
+  if (!window.empty()) {
+    const auto colon = window.find(':');
+    try {
+      std::size_t a = 0, b = 0;
+      if (colon == std::string::npos) throw std::invalid_argument("no ':'");
+      opt.chaos_from = std::stod(window.substr(0, colon), &a);
+      opt.chaos_to = std::stod(window.substr(colon + 1), &b);
+      if (a != colon || b != window.size() - colon - 1 || opt.chaos_from < 0 || opt.chaos_to < 0)
+        throw std::invalid_argument("not two numbers");
+    } catch (const std::exception&) {
+      std::cerr << "roundup-launch: error: --chaos-window '" << window
+                << "': expected FROM:TO, two simulated times in s >= 0, e.g. 5:15\n";
+      return roundup::launch::kLaunchBadInput;
+    }
   }
   if (*seed_opt) opt.seed = seed;
   if (*method_opt) opt.method = method;

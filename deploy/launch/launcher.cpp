@@ -206,12 +206,19 @@ int launch(const LaunchOptions& opt) {
   }
   std::vector<Fault> faults = opt.faults;
   try {
-    const auto chaos = chaos_faults(opt.chaos, opt.chaos_seed, p);
+    const auto chaos = chaos_faults(opt.chaos, opt.chaos_seed, p, opt.chaos_from, opt.chaos_to);
     faults.insert(faults.end(), chaos.begin(), chaos.end());
     faults = check_faults(faults, p);
   } catch (const std::invalid_argument& e) {
     std::cerr << "roundup-launch: error: " << e.what() << "\n";
     return kLaunchBadInput;
+  }
+  if (opt.plan_only) {
+    std::cout << "fault plan (" << faults.size() << "):\n";
+    for (const auto& f : faults)
+      std::cout << "  " << to_string(f.kind) << " " << process_name(f) << " @ " << f.at_s << " s"
+                << (f.chaos ? " (chaos)" : "") << "\n";
+    return kLaunchSuccess;
   }
   const std::string out_dir = opt.out_dir.empty()
                                   ? "runs/" + p.name + "-seed" + std::to_string(p.seed) + "-" + to_string(p.method)

@@ -35,10 +35,12 @@ struct LaunchOptions {
   std::vector<Fault> faults;            ///< --kill / --term / --restart
   int chaos = 0;                        ///< --chaos N: random mission-agent kills
   uint64_t chaos_seed = 1;              ///< --chaos-seed S
+  double chaos_from = -1, chaos_to = -1;///< --chaos-window FROM:TO (s; < 0: default)
   /// After the world is gone: how long the agents and targets have to notice
   /// (participant lease) and exit by themselves (their --world-lost-exit)
   /// before the launcher stops them.
   double world_lost_wait = 10.0;
+  bool plan_only = false;               ///< --plan: print the checked fault plan, spawn nothing
 };
 
 /// Runs one mission; returns a LaunchExit code.

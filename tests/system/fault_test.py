@@ -1,0 +1,308 @@
+#!/usr/bin/env python3
+"""Failure-injection tests of roundup: roundup-launch kills, terminates and restarts mission agents, targets
+and the world at a simulated time (--kill/--term/--restart ROLE:ID@T, --chaos N), and each case checks the
+outcome, the detection bound (docs/design-notes.md "Failures and recovery"), the fault report in summary.json
+and events.ndjson, that every process is gone and that no shared-memory file of the run's domain is left.
+
+Usage (CTest passes the paths, see faults.cmake):
+  fault_test.py CASE --index N --launch PATH --sim PATH --scenarios DIR --out DIR
+
+The run helpers (domains, cleanup checks) are launch_test.py's. Standard library only.
+"""
+
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import launch_test as lt  # noqa: E402
+from launch_test import Failure, Launch, log, pick_domains, scenario  # noqa: E402
+
+# The bounds we state (README "Failures and recovery", docs/design-notes.md): a killed process is seen
+# lost within the participant lease (1.5 s) plus Fast DDS's lease check, under DETECT_WALL_S of wall
+# time; in lockstep the world waits, so that is at most 2 ticks of simulated time; in realtime it is
+# DETECT_WALL_S x time_scale. The survivors allocate without it from the next tick: the claims agree
+# again within REAGREE_TICKS.
+DETECT_WALL_S = 2.5
+LOCKSTEP_DETECT_SIM_S = 0.2
+REAGREE_TICKS = 2
+WORLD_LOST_EXIT_S = 3.0  # the agents' and targets' default --world-lost-exit
+LEASE_S = 1.5
+
+
+def events(run):
+    path = os.path.join(run.out, "events.ndjson")
+    try:
+        with open(path) as f:
+            return [json.loads(line) for line in f if line.strip()]
+    except (OSError, ValueError) as e:
+        run.fail(f"expected a readable {path}: {e}")
+
+
+def fault(run, s, kind, uid):
+    for f in s.get("faults", []):
+        if f.get("kind") == kind and f.get("uav_id", -1) == uid:
+            return f
+    run.fail(f"expected a '{kind}' fault of uav {uid} in summary.json faults, got {s.get('faults')}")
+
+
+def agent_logs(run):
+    d = os.path.join(run.out, "logs")
+    return {n: lt.read(os.path.join(d, n)) for n in sorted(os.listdir(d)) if n.startswith("agent-")}
+
+
+def check_lost(run, s, uid, role="agent", kind="kill", realtime_scale=None):
+    """The fault of `uid` was injected, the world declared it lost within the bound, the survivors
+    noticed it at the next tick and their claims agreed again within REAGREE_TICKS."""
+    f = fault(run, s, kind, uid)
+    if f.get("lost_tick") is None:
+        run.fail(f"expected the world to declare uav {uid} lost (a uav_lost event), fault record {f}")
+    wall = f.get("detection_wall_s")
+    if wall is None or wall > DETECT_WALL_S:
+        run.fail(f"expected uav {uid} to be detected lost within {DETECT_WALL_S} s of wall time, got {wall}")
+    sim_bound = LOCKSTEP_DETECT_SIM_S if realtime_scale is None else DETECT_WALL_S * realtime_scale
+    if f.get("detection_latency_s") is None or f["detection_latency_s"] > sim_bound + 1e-9:
+        run.fail(f"expected a detection latency <= {sim_bound} s of simulated time, got {f.get('detection_latency_s')}")
+    if role == "agent" and uid not in s.get("uavs_lost", []):
+        run.fail(f"expected uav {uid} in summary uavs_lost, got {s.get('uavs_lost')}")
+    rt = f.get("realloc_ticks")
+    if rt is None or rt > REAGREE_TICKS:
+        run.fail(f"expected the survivors' claims to agree again within {REAGREE_TICKS} ticks of the loss of "
+                 f"uav {uid}, got {rt} (fault record {f})")
+    ev = events(run)
+    if not any(e["kind"] == "fault_injected" and e["uav_id"] == uid for e in ev):
+        run.fail(f"expected a fault_injected event for uav {uid} in events.ndjson")
+    if not any(e["kind"] == "uav_lost" and e["uav_id"] == uid for e in ev):
+        run.fail(f"expected a uav_lost event for uav {uid} in events.ndjson")
+    if role == "agent":
+        # Every survivor noticed it at the tick after the world's declaration (one killed before that
+        # may not have).
+        gone = {x.get("uav_id") for x in s.get("faults", []) if x.get("kind") in ("kill", "term")
+                and x.get("injected_tick", 1 << 60) <= f["lost_tick"] + 1}
+        pat = re.compile(rf"tick (\d+): uav {uid} is no longer live")
+        for name, text in agent_logs(run).items():
+            m_id = re.fullmatch(r"agent-(\d+)\.log", name)
+            if not m_id or int(m_id.group(1)) in gone or int(m_id.group(1)) == uid:
+                continue
+            m = pat.search(text)
+            if not m:
+                run.fail(f"expected survivor {name} to log that uav {uid} is no longer live")
+            if int(m.group(1)) > f["lost_tick"] + 1:
+                run.fail(f"expected {name} to notice the loss of uav {uid} at tick {f['lost_tick'] + 1}, "
+                         f"it did at tick {m.group(1)}")
+    return f
+
+
+def run_case(name, scen, d, extra, expect_rc=(0,), timeout=90):
+    run = Launch(name, scenario(scen), d, extra, timeout=timeout).start()
+    run.wait()
+    run.check_cleanup()
+    run.expect_rc(*expect_rc)
+    return run
+
+
+def kills(ids, t=10):
+    out = []
+    for i in ids:
+        out += ["--kill", f"agent:{i}@{t}"]
+    return out
+
+
+def case_kill_spare():
+    """12 vs 3 (spare pursuers): 1, 2 and 3 mission agents killed at T = 10 s; the mission still succeeds.
+    The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them."""
+    (d,) = pick_domains(ARGS.index)
+    for ids, extra in (([3], []), ([3, 7], []), ([3, 7, 11], ["--set", "runtime.tick_deadline=0.5"])):
+        run = run_case(f"kill-spare-{len(ids)}", "dispersed-free.yaml", d,
+                       ["--set", "uav.count=12", *kills(ids), *extra])
+        s = run.summary()
+        run.check_mission_ok(s)
+        for i in ids:
+            f = check_lost(run, s, i)
+            if extra and "no command for tick" not in f.get("lost_reason", ""):
+                run.fail(f"expected the tick deadline to declare uav {i} lost, got reason {f.get('lost_reason')!r}")
+        if s.get("fault_summary", {}).get("uavs_lost") != len(ids):
+            run.fail(f"expected fault_summary uavs_lost {len(ids)}, got {s.get('fault_summary')}")
+        log(f"[{run.name}] lost {ids}: detection {[fault(run, s, 'kill', i)['detection_wall_s'] for i in ids]} s "
+            f"wall, re-agreed after {[fault(run, s, 'kill', i)['realloc_ticks'] for i in ids]} ticks")
+
+
+def case_kill_land():
+    """9 vs 3 with on_capture: land: 1, 2 and 3 mission agents killed at T = 10 s; the mission succeeds."""
+    (d,) = pick_domains(ARGS.index)
+    for ids in ([3], [3, 7], [3, 7, 8]):
+        run = run_case(f"kill-land-{len(ids)}", "dispersed-free.yaml", d,
+                       ["--set", "mission.on_capture=land", *kills(ids)])
+        s = run.summary()
+        run.check_mission_ok(s)
+        for i in ids:
+            check_lost(run, s, i)
+
+
+def case_term_restart():
+    """SIGTERM of an agent (a clean exit: seen at once), and a SIGKILLed agent started again: it gets the
+    scenario as a late joiner, rejoins, and the allocation (every agent's claim) includes it."""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("term", "dispersed-free.yaml", d, ["--set", "uav.count=12", "--term", "agent:4@10"])
+    s = run.summary()
+    run.check_mission_ok(s)
+    f = check_lost(run, s, 4, kind="term")
+    if f.get("lost_reason") != "process left the domain":
+        run.fail(f"expected a terminated agent to be lost because it left the domain, got {f.get('lost_reason')!r}")
+
+    # Realtime (2x): a lockstep run would be over before the new process has discovered its peers
+    # (0.2-0.5 s of wall time are 40-100 lockstep ticks).
+    run = run_case("restart", "dispersed-free.yaml", d,
+                   ["--clock", "realtime", "--set", "runtime.time_scale=2", "--set", "uav.count=12",
+                    "--kill", "agent:3@6", "--restart", "agent:3@9"])
+    s = run.summary()
+    run.check_mission_ok(s)
+    check_lost(run, s, 3, realtime_scale=2)
+    r = fault(run, s, "restart", 3)
+    if r.get("rejoined_tick") is None or r.get("allocated_tick") is None:
+        run.fail(f"expected the restarted agent 3 to rejoin and be allocated, fault record {r}")
+    if not any(e["kind"] == "uav_rejoined" and e["uav_id"] == 3 for e in events(run)):
+        run.fail("expected a uav_rejoined event for uav 3")
+    relog = lt.read(os.path.join(run.out, "logs", "agent-3.restart1.log"))
+    if "joined a run under way" not in relog:
+        run.fail("expected agent-3.restart1.log to say it joined a run under way")
+    # Ground truth: after it was allocated, the world records a target for uav 3 from its claims.
+    assigned = {int(row[8]) for row in run.read_csv() if row[2] == "3" and int(row[0]) > r["allocated_tick"]}
+    if not assigned or assigned == {-1}:
+        run.fail(f"expected uav 3 to claim a target after tick {r['allocated_tick']}, got {assigned}")
+    log(f"[{run.name}] agent 3 restarted at tick {r['injected_tick']}, rejoined at {r['rejoined_tick']} "
+        f"({r.get('rejoin_wall_s')} s wall), allocated at {r['allocated_tick']}")
+
+
+def case_kill_target():
+    """A killed target process: the world declares it lost (it hovers, then is removed after
+    runtime.lost_remove_after), the agents drop it at once and nobody is assigned to it any more."""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("kill-target", "dispersed-free.yaml", d, ["--kill", "target:101@10"], expect_rc=(0, 1))
+    s = run.summary()
+    f = check_lost(run, s, 101, role="target")
+    if f.get("removed_tick") != f["lost_tick"] + 50:
+        run.fail(f"expected target 101 removed 5 s (50 ticks) after it was lost at {f['lost_tick']}, "
+                 f"got removed_tick {f.get('removed_tick')}")
+    late = [row for row in run.read_csv() if int(row[0]) > f["reagreed_tick"] and row[8] == "101"]
+    if late:
+        run.fail(f"expected no UAV assigned to the lost target 101 after tick {f['reagreed_tick']}, e.g. {late[0]}")
+    if (run.rc == 0) != (s.get("success") is True):
+        run.fail(f"exit code {run.rc} does not match summary success {s.get('success')!r}")
+    if s.get("capture_time", {}).get("101") is not None:
+        run.fail(f"expected the lost target 101 not to be captured, got {s.get('capture_time')}")
+
+
+def case_kill_world():
+    """A killed world: every agent and target notices (lease), stops, logs it and exits with code 4 after
+    --world-lost-exit; the launcher reports it, writes a summary, exits 1 and nothing hangs."""
+    (d,) = pick_domains(ARGS.index)
+    t0 = time.monotonic()
+    run = run_case("kill-world", "dispersed-free.yaml", d, ["--kill", "world@10"], expect_rc=(1,), timeout=60)
+    if time.monotonic() - t0 > 30:
+        run.fail(f"expected the run to end within 30 s, it took {time.monotonic() - t0:.1f} s")
+    s = run.summary()
+    if s.get("outcome") != "world_lost" or s.get("success") is not False:
+        run.fail(f"expected summary outcome 'world_lost' and success false, got {s.get('outcome')!r}")
+    f = next((x for x in s.get("faults", []) if x.get("role") == "world"), None)
+    if not f:
+        run.fail(f"expected a world fault in summary.json, got {s.get('faults')}")
+    others = f.get("others", [])
+    if len(others) != 12:
+        run.fail(f"expected the 9 agents and 3 targets in the world fault's 'others', got {others}")
+    bound = LEASE_S + WORLD_LOST_EXIT_S + 1.5
+    for o in others:
+        if o.get("exit_code") != 4:
+            run.fail(f"expected {o['name']} to exit by itself with code 4 (peer lost), got {o}")
+        if not 0 < o.get("exit_after_s", -1) <= bound:
+            run.fail(f"expected {o['name']} to exit within {bound} s of the world's death, got {o.get('exit_after_s')}")
+    if "killed by an injected fault" not in run.stderr():
+        run.fail("expected the launcher to report that the world was killed by an injected fault")
+    for name, text in agent_logs(run).items():
+        if "the world process left the domain" not in text or "exit code 4" not in text:
+            run.fail(f"expected {name} to log that the world left and that it exits with code 4")
+
+
+def case_realtime_kill():
+    """The detection bound on the realtime clock (time_scale 4): lost within DETECT_WALL_S of wall time."""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("realtime-kill", "dispersed-free.yaml", d,
+                   ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "uav.count=12",
+                    "--kill", "agent:3@5"], expect_rc=(0, 1))
+    s = run.summary()
+    f = check_lost(run, s, 3, realtime_scale=4)
+    log(f"[{run.name}] realtime: detection {f['detection_wall_s']} s wall = {f['detection_latency_s']} s sim")
+
+
+def case_chaos():
+    """--chaos 2 --chaos-seed 7 in 5-12 s: the plan is the same every time (--plan), the run injects exactly it and
+    recovers from each kill; 12 vs 3 still succeeds."""
+    (d,) = pick_domains(ARGS.index)
+    args = ["--set", "uav.count=12", "--chaos", "2", "--chaos-seed", "7", "--chaos-window", "5:12"]
+    plans = []
+    for _ in range(2):
+        r = subprocess.run([ARGS.launch, scenario("dispersed-free.yaml"), *args, "--plan"], capture_output=True,
+                           text=True, timeout=30)
+        if r.returncode != 0:
+            raise Failure(f"expected --plan to exit 0, got {r.returncode}: {r.stderr}")
+        plans.append(r.stdout)
+    if plans[0] != plans[1]:
+        raise Failure(f"expected the same chaos plan from the same seed, got {plans}")
+    planned = [(int(m.group(1)), float(m.group(2))) for m in re.finditer(r"kill agent (\d+) @ ([\d.]+) s \(chaos\)",
+                                                                          plans[0])]
+    if len(planned) != 2:
+        raise Failure(f"expected 2 chaos kills in the plan, got {plans[0]!r}")
+    run = run_case("chaos", "dispersed-free.yaml", d, args)
+    s = run.summary()
+    run.check_mission_ok(s)
+    got = sorted((x["uav_id"], x["at_s"]) for x in s.get("faults", []) if x.get("chaos"))
+    if got != sorted(planned):
+        run.fail(f"expected the injected chaos faults to be the plan {planned}, got {got}")
+    for uid, _ in planned:
+        check_lost(run, s, uid)
+
+
+CASES = {
+    "kill_spare": case_kill_spare,
+    "kill_land": case_kill_land,
+    "term_restart": case_term_restart,
+    "kill_target": case_kill_target,
+    "kill_world": case_kill_world,
+    "realtime_kill": case_realtime_kill,
+    "chaos": case_chaos,
+}
+
+ARGS = None
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("case", choices=sorted(CASES))
+    ap.add_argument("--index", type=int, required=True)
+    ap.add_argument("--launch", required=True)
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--scenarios", required=True)
+    ap.add_argument("--out", required=True)
+    ARGS = ap.parse_args()
+    lt.ARGS = ARGS
+    lt.become_subreaper()
+    shutil.rmtree(ARGS.out, ignore_errors=True)
+    os.makedirs(ARGS.out, exist_ok=True)
+    t0 = time.monotonic()
+    try:
+        CASES[ARGS.case]()
+    except Failure as e:
+        print(f"FAIL ({ARGS.case}, {time.monotonic() - t0:.1f} s): {e}", flush=True)
+        return 1
+    print(f"PASS ({ARGS.case}, {time.monotonic() - t0:.1f} s)", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

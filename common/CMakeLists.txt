@@ -3,7 +3,8 @@
 add_library(roundup_common STATIC
   src/params.cpp
   src/scenario.cpp
-  src/bezier.cpp)
+  src/bezier.cpp
+  src/validate.cpp)
 target_include_directories(roundup_common PUBLIC include)
 target_link_libraries(roundup_common PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 roundup_warnings(roundup_common)

@@ -14,6 +14,7 @@
 #include "roundup/common/process.hpp"
 #include "roundup/common/session.hpp"
 #include "roundup/common/stats.hpp"
+#include "roundup/common/validate.hpp"
 
 namespace roundup::agent {
 
@@ -117,6 +118,10 @@ int AgentApp::run() {
     last_live = live;
     last_live_tick = tick;
   };
+  Edge edge = Edge::from(p, joined.info->roster);
+  RejectLog rejects;
+  std::vector<dds::fdds::InstanceHandle_t> from;
+  const std::string world_name = dds::participant_name("world");
   std::optional<steady::time_point> world_lost_at;
   steady::time_point frame_arrived{};  // when the oldest pending frame arrived
   std::vector<double> compute_ms;
@@ -141,23 +146,47 @@ int AgentApp::run() {
     sensor_in.clear();
     perception_in.clear();
     claim_in.clear();
-    dds::take_all(clock_r, clock_in);
-    dds::take_all(sensor_r, sensor_in);
-    dds::take_all(perception_r, perception_in);
-    dds::take_all(claim_r, claim_in);
-    for (const auto& c : clock_in) {
-      if (c.finished()) finished = true;
+    from.clear();
+    // Every sample is checked at the edge (validate.hpp): content, and that
+    // it comes from the participant that may write it.
+    dds::take_all(clock_r, clock_in, from);
+    for (std::size_t i = 0; i < clock_in.size(); ++i) {
+      const auto& c = clock_in[i];
       std::vector<int> live(c.live_ids().begin(), c.live_ids().end());
+      if (!dds::accept_sample(node, rejects, "clock", validate_clock(c.tick(), live, edge), -1, from[i], world_name))
+        continue;
+      if (c.finished()) finished = true;
       if (!c.finished()) log_live_changes(c.tick(), live);
+      edge.tick = std::max(edge.tick, c.tick());
       clocks[c.tick()] = std::move(live);
       while (clocks.size() > 8) clocks.erase(clocks.begin());
     }
-    for (const auto& m : sensor_in) {
-      frames[m.tick()] = dds::from_msg(m);
+    from.clear();
+    dds::take_all(sensor_r, sensor_in, from);
+    for (std::size_t i = 0; i < sensor_in.size(); ++i) {
+      SensorFrame f = dds::from_msg(sensor_in[i]);
+      if (!dds::accept_sample(node, rejects, "sensor", validate(f, opt_.id, edge), f.uav_id, from[i], world_name))
+        continue;
+      frames[f.tick] = std::move(f);
       if (frames.size() == 1) frame_arrived = steady::now();
+      while (frames.size() > 64) frames.erase(std::prev(frames.end()));  // never more than a few are pending
     }
-    for (const auto& m : perception_in) perceptions[m.uav_id()].put(dds::from_msg(m));
-    for (const auto& m : claim_in) claims[m.uav_id()].put(dds::from_msg(m));
+    from.clear();
+    dds::take_all(perception_r, perception_in, from);
+    for (std::size_t i = 0; i < perception_in.size(); ++i) {
+      Perception m = dds::from_msg(perception_in[i]);
+      if (dds::accept_sample(node, rejects, "perception", validate(m, edge), m.uav_id, from[i],
+                             dds::uav_participant(m.uav_id)))
+        perceptions[m.uav_id].put(m);
+    }
+    from.clear();
+    dds::take_all(claim_r, claim_in, from);
+    for (std::size_t i = 0; i < claim_in.size(); ++i) {
+      Claim m = dds::from_msg(claim_in[i]);
+      if (dds::accept_sample(node, rejects, "claim", validate(m, edge), m.uav_id, from[i],
+                             dds::uav_participant(m.uav_id)))
+        claims[m.uav_id].put(m);
+    }
     for (const auto& ev : node.take_peer_events()) {
       if (ev.name == dds::participant_name("world") && ev.kind != dds::PeerEvent::Discovered) {
         spdlog::warn("the world process left the domain ({}); stopping commands",
@@ -240,6 +269,7 @@ int AgentApp::run() {
     node.wait(std::chrono::milliseconds(frames.empty() ? 100 : 5));
   }
 
+  if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
   if (!compute_ms.empty())
     spdlog::info("{} decisions, compute per tick p50 {:.3f} ms, p99 {:.3f} ms", compute_ms.size(),
                  percentile(compute_ms, 0.5), percentile(compute_ms, 0.99));

@@ -1,5 +1,7 @@
 #include "roundup/common/dds_node.hpp"
 
+#include <algorithm>
+#include <sstream>
 #include <stdexcept>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
@@ -9,6 +11,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 
 #include "roundupPubSubTypes.h"
 #include "roundupTypeObject.h"
@@ -340,9 +343,39 @@ void Node::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscove
         break;
       default: return;
     }
+    const Prefix prefix = info.info.m_guid.guidPrefix;
+    auto& same = by_name_[ev.name];
+    if (ev.kind == PeerEvent::Discovered) {
+      if (!name_of_.count(prefix)) same.push_back(prefix);
+      name_of_[prefix] = ev.name;
+    } else {
+      name_of_.erase(prefix);
+      same.erase(std::remove(same.begin(), same.end(), prefix), same.end());
+    }
     peer_events_.push_back(ev);
   }
   wake();
+}
+
+SourceCheck Node::check_source(const fdds::InstanceHandle_t& publication, const std::string& expected) const {
+  const Prefix prefix = eprosima::fastrtps::rtps::iHandle2GUID(publication).guidPrefix;
+  if (prefix == participant_->guid().guidPrefix) return expected == opt_.name ? SourceCheck::Ok : SourceCheck::Foreign;
+  std::lock_guard<std::mutex> lk(peers_mu_);
+  const auto it = name_of_.find(prefix);
+  if (it == name_of_.end() || it->second != expected) return SourceCheck::Foreign;
+  const auto same = by_name_.find(expected);
+  return same != by_name_.end() && !same->second.empty() && same->second.front() == prefix ? SourceCheck::Ok
+                                                                                          : SourceCheck::Duplicate;
+}
+
+std::string Node::source_name(const fdds::InstanceHandle_t& publication) const {
+  const Prefix prefix = eprosima::fastrtps::rtps::iHandle2GUID(publication).guidPrefix;
+  if (prefix == participant_->guid().guidPrefix) return opt_.name;
+  std::lock_guard<std::mutex> lk(peers_mu_);
+  const auto it = name_of_.find(prefix);
+  std::ostringstream s;
+  s << (it == name_of_.end() ? std::string("?") : it->second) << " [" << prefix << "]";
+  return s.str();
 }
 
 int matched(fdds::DataWriter* w) {

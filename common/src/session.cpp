@@ -102,4 +102,26 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
   return out;
 }
 
+std::string uav_participant(int uav_id) {
+  return participant_name(is_target_id(uav_id) ? "target" : "agent", uav_id);
+}
+
+bool accept_sample(const Node& node, RejectLog& log, const char* topic, Reject content, int uav_id,
+                   const fdds::InstanceHandle_t& from, const std::string& expected) {
+  Reject r = content;
+  if (r == Reject::Ok) {
+    switch (node.check_source(from, expected)) {
+      case SourceCheck::Ok: return true;
+      case SourceCheck::Duplicate: r = Reject::DuplicateId; break;
+      case SourceCheck::Foreign: r = Reject::ForeignSource; break;
+    }
+  }
+  const std::string source = node.source_name(from);
+  if (log.add(topic, r, source))
+    spdlog::warn("rejected a {} sample (uav {}) from {}: {}; further rejections from this source are "
+                 "counted, not logged",
+                 topic, uav_id, source, to_string(r));
+  return false;
+}
+
 }  // namespace roundup::dds

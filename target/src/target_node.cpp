@@ -10,6 +10,7 @@
 #include "roundup/common/dds_convert.hpp"
 #include "roundup/common/process.hpp"
 #include "roundup/common/session.hpp"
+#include "roundup/common/validate.hpp"
 #include "roundup/target/escape.hpp"
 
 namespace roundup::target {
@@ -47,19 +48,42 @@ int TargetApp::run() {
   std::vector<msg::Clock> clock_in;
   std::vector<msg::SensorFrame> sensor_in;
   std::optional<steady::time_point> world_lost_at;
+  // Validation at the edge (validate.hpp): only the world's clock and
+  // well-formed frames of this target reach the escape behaviour.
+  Edge edge = Edge::from(p, joined.info->roster);
+  RejectLog rejects;
+  std::vector<dds::fdds::InstanceHandle_t> from;
+  const std::string world_name = dds::participant_name("world");
+  bool finished = false;
   while (!stop_.load()) {
     clock_in.clear();
     sensor_in.clear();
-    dds::take_all(clock_r, clock_in);
-    dds::take_all(sensor_r, sensor_in);
-    if (std::any_of(clock_in.begin(), clock_in.end(), [](const msg::Clock& c) { return c.finished(); })) {
+    from.clear();
+    dds::take_all(clock_r, clock_in, from);
+    for (std::size_t i = 0; i < clock_in.size(); ++i) {
+      const auto& c = clock_in[i];
+      const std::vector<int> live(c.live_ids().begin(), c.live_ids().end());
+      if (!dds::accept_sample(node, rejects, "clock", validate_clock(c.tick(), live, edge), -1, from[i], world_name))
+        continue;
+      edge.tick = std::max(edge.tick, c.tick());
+      finished = finished || c.finished();
+    }
+    if (finished) {
       spdlog::info("the world ended the run");
       break;
     }
+    from.clear();
+    dds::take_all(sensor_r, sensor_in, from);
+    std::optional<SensorFrame> newest;
+    for (std::size_t i = 0; i < sensor_in.size(); ++i) {
+      SensorFrame f = dds::from_msg(sensor_in[i]);
+      if (dds::accept_sample(node, rejects, "sensor", validate(f, opt_.id, edge), f.uav_id, from[i], world_name) &&
+          (!newest || f.tick >= newest->tick))
+        newest = std::move(f);
+    }
     // Targets have no peers to wait for: act on the newest frame.
-    if (!sensor_in.empty()) {
-      const SensorFrame frame = dds::from_msg(sensor_in.back());
-      msg::Command cmd = dds::to_msg(escape_command(frame, index, p));
+    if (newest) {
+      msg::Command cmd = dds::to_msg(escape_command(*newest, index, p));
       command_w->write(&cmd);
     }
     for (const auto& ev : node.take_peer_events())
@@ -75,6 +99,7 @@ int TargetApp::run() {
     }
     if (sensor_in.empty()) node.wait(std::chrono::milliseconds(100));
   }
+  if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
   return kExitSuccess;
 }
 

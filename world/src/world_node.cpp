@@ -14,6 +14,7 @@
 #include "roundup/common/scenario.hpp"
 #include "roundup/common/session.hpp"
 #include "roundup/common/stats.hpp"
+#include "roundup/common/validate.hpp"
 #include "roundup/world/world.hpp"
 
 namespace roundup::world {
@@ -69,9 +70,43 @@ int WorldApp::run() {
   std::vector<msg::Claim> claim_in;
   std::set<int> roster_ids;
   for (const auto& e : info.roster) roster_ids.insert(e.uav_id);
-  const auto all_ready = [&] {
+  // Validation at the edge (validate.hpp): every command and claim is
+  // checked before it reaches the core; rejections are counted per kind.
+  Edge edge = Edge::from(p, info.roster);
+  RejectLog rejects;
+  std::vector<fdds::InstanceHandle_t> cmd_from, claim_from;
+  const auto take_commands = [&] {
     cmd_in.clear();
-    dds::take_all(command_r, cmd_in);
+    cmd_from.clear();
+    std::vector<msg::Command> raw;
+    const std::size_t n = dds::take_all(command_r, raw, cmd_from);
+    std::vector<fdds::InstanceHandle_t> from;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const Reject r = validate(dds::from_msg(raw[i]), edge);
+      if (dds::accept_sample(node, rejects, "command", r, raw[i].uav_id(), cmd_from[i],
+                             dds::uav_participant(raw[i].uav_id()))) {
+        cmd_in.push_back(raw[i]);
+        from.push_back(cmd_from[i]);
+      }
+    }
+    cmd_from.swap(from);
+    return n;
+  };
+  const auto take_claims = [&] {
+    claim_in.clear();
+    claim_from.clear();
+    std::vector<msg::Claim> raw;
+    const std::size_t n = dds::take_all(claim_r, raw, claim_from);
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const Reject r = validate(dds::from_msg(raw[i]), edge);
+      if (dds::accept_sample(node, rejects, "claim", r, raw[i].uav_id(), claim_from[i],
+                             dds::uav_participant(raw[i].uav_id())))
+        claim_in.push_back(raw[i]);
+    }
+    return n;
+  };
+  const auto all_ready = [&] {
+    take_commands();
     for (const auto& c : cmd_in)
       if (c.tick() == -1 && roster_ids.count(c.uav_id())) hello.insert(c.uav_id());
     return static_cast<int>(hello.size()) == n_uavs && dds::matched(sensor_w) >= n_uavs &&
@@ -182,10 +217,9 @@ int WorldApp::run() {
     const auto deadline = lockstep ? t_wait + std::chrono::duration<double>(p.runtime.tick_deadline)
                                    : next_tick + period;
     const std::set<int> expected(live.begin(), live.end());
+    edge.tick = world.tick();
     while (!stop_.load()) {
-      cmd_in.clear();
-      claim_in.clear();
-      samples_in += dds::take_all(command_r, cmd_in) + dds::take_all(claim_r, claim_in);
+      samples_in += take_commands() + take_claims();
       for (const auto& c : claim_in) pending_claims.push_back(dds::from_msg(c));
       for (const auto& c : cmd_in) {
         if (c.tick() == -1) {  // a hello during the run: a restarted process rejoins
@@ -246,8 +280,7 @@ int WorldApp::run() {
   }
   const double run_s = seconds_since(t_run);
   // Drain late claims of the last tick, then tell everyone the run is over.
-  claim_in.clear();
-  dds::take_all(claim_r, claim_in);
+  take_claims();
   for (const auto& c : claim_in) pending_claims.push_back(dds::from_msg(c));
   record_pending_claims();
   publish_events();
@@ -272,6 +305,8 @@ int WorldApp::run() {
   world.set_extra("interrupted", stop_.load() ? "true" : "false");
   if (stop_.load() && !world.finished()) world.set_extra("outcome", "\"interrupted\"");
   world.set_extra("command_deadlines_missed", std::to_string(deadline_missed));
+  world.set_extra("rejected_samples", rejects.json());
+  if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
   if (!opt_.out_dir.empty()) {
     world.write_outputs(opt_.out_dir);
     spdlog::info("outputs written to {}", opt_.out_dir);

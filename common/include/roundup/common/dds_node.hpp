@@ -26,6 +26,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/common/GuidPrefix_t.hpp>
 
 namespace roundup::dds {
 
@@ -38,6 +39,13 @@ enum class TopicKind { Scenario, Clock, Sensor, Command, State, Perception, Clai
 const char* topic_name(TopicKind k);
 /// Every topic, in DESIGN.md's order.
 const std::vector<TopicKind>& all_topics();
+
+/// Who wrote a sample (Node::check_source).
+enum class SourceCheck {
+  Ok,         ///< the first live participant with the expected name
+  Duplicate,  ///< a second live participant with the expected name
+  Foreign,    ///< a participant with another name (or an unknown one)
+};
 
 /// One discovered or lost peer process, from its participant name
 /// ("roundup-agent-3", "roundup-world", ...).
@@ -83,6 +91,14 @@ class Node : public fdds::DomainParticipantListener {
   /// Participant names currently known (alive), for diagnostics.
   std::vector<std::string> peers() const;
 
+  /// Whether a sample's writer (SampleInfo::publication_handle) belongs to
+  /// the participant named `expected` ("roundup-agent-3", ...) that was
+  /// discovered first among the live ones with that name. A restarted
+  /// process takes over once the old one's lease has expired.
+  SourceCheck check_source(const fdds::InstanceHandle_t& publication, const std::string& expected) const;
+  /// The participant name of a sample's writer ("?" if unknown), for logs.
+  std::string source_name(const fdds::InstanceHandle_t& publication) const;
+
   fdds::DomainParticipant* participant() { return participant_; }
   const NodeOptions& options() const { return opt_; }
 
@@ -108,6 +124,9 @@ class Node : public fdds::DomainParticipantListener {
   mutable std::mutex peers_mu_;
   std::vector<PeerEvent> peer_events_;
   std::map<std::string, int> peers_;  // name -> count of live participants with it
+  using Prefix = eprosima::fastrtps::rtps::GuidPrefix_t;
+  std::map<Prefix, std::string> name_of_;                // live participant -> its name
+  std::map<std::string, std::vector<Prefix>> by_name_;   // name -> live participants, in discovery order
   std::atomic<uint64_t> written_{0};
 };
 
@@ -143,6 +162,22 @@ std::size_t take_all(fdds::DataReader* r, std::vector<T>& out) {
   while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (info.valid_data) {
       out.push_back(sample);
+      ++n;
+    }
+  }
+  return n;
+}
+
+/// take_all, plus each sample's writer (SampleInfo::publication_handle).
+template <class T>
+std::size_t take_all(fdds::DataReader* r, std::vector<T>& out, std::vector<fdds::InstanceHandle_t>& from) {
+  std::size_t n = 0;
+  T sample;
+  fdds::SampleInfo info;
+  while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) {
+      out.push_back(sample);
+      from.push_back(info.publication_handle);
       ++n;
     }
   }

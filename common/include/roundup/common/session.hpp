@@ -12,6 +12,7 @@
 #include "roundup/common/dds_node.hpp"
 #include "roundup/common/messages.hpp"
 #include "roundup/common/params.hpp"
+#include "roundup/common/validate.hpp"
 
 namespace roundup::msg {
 class Scenario;
@@ -61,5 +62,16 @@ struct Joined {
 /// person (no world on the domain, id not in the roster, a peer missing).
 Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* command_w, const JoinSpec& spec,
                 const std::atomic<bool>& stop);
+
+/// The edge check of one sample: `content` is what validate() said about
+/// it; its writer must belong to the participant named `expected` (the
+/// world, "roundup-agent-N", ...). A rejection is counted in `log` and
+/// logged once per topic and source. Returns true if the sample is accepted.
+bool accept_sample(const Node& node, RejectLog& log, const char* topic, Reject content, int uav_id,
+                   const fdds::InstanceHandle_t& from, const std::string& expected);
+
+/// The participant a UAV's samples must come from: "roundup-agent-N" or
+/// "roundup-target-N".
+std::string uav_participant(int uav_id);
 
 }  // namespace roundup::dds

@@ -69,11 +69,19 @@ int AgentApp::run() {
   // UAVs still live: the newest clock tells which (itself counted).
   std::optional<std::vector<int>> running_live;
   std::vector<msg::Clock> early_clock;
+  std::vector<dds::fdds::InstanceHandle_t> early_from;
   spec.discovered = [&](const dds::ScenarioInfo& s) {
     early_clock.clear();
-    dds::take_all(clock_r, early_clock);
-    for (const auto& c : early_clock)
-      if (!c.finished()) running_live = std::vector<int>(c.live_ids().begin(), c.live_ids().end());
+    early_from.clear();
+    dds::take_all(clock_r, early_clock, early_from);
+    const Edge edge = Edge::from(s.params, s.roster);
+    for (std::size_t i = 0; i < early_clock.size(); ++i) {
+      const auto& c = early_clock[i];
+      std::vector<int> live(c.live_ids().begin(), c.live_ids().end());
+      if (!c.finished() && validate_clock(c.tick(), live, edge) == Reject::Ok &&
+          node.check_source(early_from[i], dds::participant_name("world")) == dds::SourceCheck::Ok)
+        running_live = std::move(live);
+    }
     int n = s.params.uav.count;
     if (running_live) {
       n = 1;
@@ -99,6 +107,7 @@ int AgentApp::run() {
   std::map<int, ByTick<Perception>> perceptions;
   std::map<int, ByTick<Claim>> claims;
   std::set<int> warned_late;
+  std::set<int64_t> warned_clock;
   bool finished = false;
   // The world's roster changes, as every survivor sees them (the clock's
   // live ids): logged once per change, the allocation follows at once.
@@ -214,7 +223,21 @@ int AgentApp::run() {
       const SensorFrame& frame = frames.begin()->second;
       const int64_t k = frame.tick;
       auto clock_it = clocks.find(k);
-      if (clock_it == clocks.end() && !lockstep && !clocks.empty()) clock_it = std::prev(clocks.end());
+      // Realtime: the newest clock will do. Lockstep: the clock of tick k,
+      // or, if it has not come within peer_wait (lost or displaced), the
+      // newest one before it, so that a missing clock never stalls the run.
+      if (clock_it == clocks.end() && !clocks.empty() &&
+          (!lockstep || std::chrono::duration<double>(steady::now() - frame_arrived).count() >= p.runtime.peer_wait)) {
+        if (!lockstep) {
+          clock_it = std::prev(clocks.end());
+        } else {
+          clock_it = clocks.upper_bound(k);
+          clock_it = clock_it == clocks.begin() ? clocks.end() : std::prev(clock_it);
+        }
+        if (lockstep && clock_it != clocks.end() && warned_clock.insert(k).second && warned_clock.size() <= 3)
+          spdlog::warn("tick {}: no clock for this tick within {:.1f} s; using the one of tick {}", k,
+                       p.runtime.peer_wait, clock_it->first);
+      }
       if (clock_it != clocks.end()) {
         const std::vector<int>& live = clock_it->second;
         // Lockstep: wait for every live peer's tick k-1 messages, at most peer_wait.

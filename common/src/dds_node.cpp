@@ -105,14 +105,23 @@ TopicQos topic_qos(TopicKind k) {
     case TopicKind::Sensor:
     case TopicKind::Command:
       q.periodic = true;
+      // Readers keep 8 per UAV: a reader's history is per instance, not per
+      // writer, so a misbehaving participant writing the same uav_id would
+      // otherwise push the genuine sample out before the edge check sees
+      // it (docs/design-notes.md "Bad samples").
+      q.reader_depth = 8;
       break;
     case TopicKind::Perception:
     case TopicKind::Claim:
-      // Writers keep the last sample per UAV as designed. Readers keep 4:
-      // in lockstep a peer may publish tick k+1 before this reader has taken
-      // tick k, and the decision of tick k+1 needs exactly tick k.
-      q.reader_depth = 4;
+      // Writers keep the last sample per UAV as designed. Readers keep
+      // more: in lockstep a peer may publish tick k+1 before this reader has
+      // taken tick k, and the decision of tick k+1 needs exactly tick k;
+      // and forged samples of the same uav_id must not push it out.
+      q.reader_depth = 16;
       q.periodic = true;
+      break;
+    case TopicKind::Clock:
+      q.reader_depth = 8;  // one instance: forged clocks must not push the world's out
       break;
     default: break;
   }

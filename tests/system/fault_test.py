@@ -267,7 +267,123 @@ def case_chaos():
         check_lost(run, s, uid)
 
 
+class Forge:
+    """roundup-forge on a domain: started by the test, killed by its pid if it does not exit by itself."""
+
+    def __init__(self, name, domain, extra=()):
+        self.log_path = os.path.join(ARGS.out, name + ".forge.log")
+        self.cmd = [os.path.join(os.path.dirname(ARGS.launch), "roundup-forge"), "--domain", str(domain),
+                    "--startup-timeout", "30", "--duration", "60", *extra]
+        log(f"[{name}] $ {' '.join(self.cmd)}")
+        os.makedirs(ARGS.out, exist_ok=True)
+        with open(self.log_path, "wb") as out:
+            self.proc = subprocess.Popen(self.cmd, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+
+    def finish(self, timeout=10):
+        try:
+            return self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait(timeout=10)
+            raise Failure(f"expected roundup-forge to exit once the world ended the run; killed it\n"
+                          f"{lt.tail(self.log_path)}")
+
+    def text(self):
+        return lt.read(self.log_path)
+
+
+def wait_for_log(path, needle, timeout, proc):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            if needle in lt.read(path):
+                return True
+        except OSError:
+            pass
+        time.sleep(0.05)
+    return False
+
+
+def case_bad_samples():
+    """roundup-forge publishes invalid samples of every kind during a real lockstep run: each is rejected
+    at the edge and counted, each process logs it once per source, and the run is byte-identical to
+    roundup-sim's (nothing forged got through, nothing stalled). Then a second process using agent 1's id
+    (realtime): its samples are rejected as duplicates and agent 1 stays the one flying."""
+    (d,) = pick_domains(ARGS.index)
+    forge = Forge("bad-samples", d)
+    try:
+        sim_out = lt.run_sim("bad-samples-sim", scenario("smoke.yaml"))
+        run = run_case("bad-samples", "smoke.yaml", d, [])
+        rc = forge.finish()
+    finally:
+        if forge.proc.poll() is None:
+            forge.proc.kill()
+            forge.proc.wait(timeout=10)
+    if rc != 0:
+        run.fail(f"expected roundup-forge to exit 0, got {rc}\n{lt.tail(forge.log_path)}")
+    m = re.search(r"wrote (\d+) forged samples", forge.text())
+    if not m or int(m.group(1)) < 100:
+        run.fail(f"expected the forge to write at least 100 samples during the run:\n{lt.tail(forge.log_path)}")
+    a = lt.read(os.path.join(run.out, "trajectories.csv"))
+    b = lt.read(os.path.join(sim_out, "trajectories.csv"))
+    if a != b:
+        run.fail(f"expected the run under forged samples to be identical to roundup-sim's; first difference at "
+                 f"{lt.first_difference(a, b)}")
+    rej = run.summary().get("rejected_samples", {})
+    want = {"command": ["not_finite", "unknown_id", "stale_tick", "future_tick"],
+            "claim": ["not_finite", "unknown_id", "wrong_role"]}
+    for topic, kinds in want.items():
+        for k in kinds:
+            if rej.get(topic, {}).get(k, 0) < 1:
+                run.fail(f"expected summary.json rejected_samples.{topic}.{k} > 0, got {rej}")
+    logs = os.path.join(run.out, "logs")
+    for name in sorted(os.listdir(logs)):
+        text = lt.read(os.path.join(logs, name))
+        per_source = re.findall(r"rejected a (\w+) sample .* from (.*?): ", text)
+        if len(per_source) != len(set(per_source)):
+            run.fail(f"expected {name} to log each rejecting (topic, source) once, got {per_source}")
+        if name.startswith("agent-"):
+            for needle in ("perception: not_finite", "out_of_arena", "oversized", "clock: foreign_source"):
+                if needle not in text:
+                    run.fail(f"expected {name}'s rejection summary to include {needle!r}")
+    if "sensor: not_finite" not in lt.read(os.path.join(logs, "agent-2.log")) or \
+            "foreign_source" not in lt.read(os.path.join(logs, "agent-2.log")):
+        run.fail("expected agent 2 to reject the forged sensor frames (not_finite, foreign_source)")
+    log(f"[{run.name}] identical to roundup-sim under {m.group(1)} forged samples; world rejected {rej}")
+
+    # A second process using a live id.
+    run = Launch("duplicate", scenario("smoke.yaml"), d,
+                 ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "time.t_max=20"],
+                 timeout=60).start()
+    forge = None
+    try:
+        if not wait_for_log(os.path.join(run.out, "logs", "world.log"), "starting", 30, run.proc):
+            run.kill_everything()
+            run.fail("expected the world to start within 30 s")
+        forge = Forge("duplicate", d, ["--as", "agent:1"])
+        run.wait()
+        forge.finish()
+    finally:
+        if forge and forge.proc.poll() is None:
+            forge.proc.kill()
+            forge.proc.wait(timeout=10)
+    run.check_cleanup()
+    run.expect_rc(0, 1)
+    s = run.summary()
+    rej = s.get("rejected_samples", {})
+    for topic in ("command", "claim"):
+        if rej.get(topic, {}).get("duplicate_id", 0) < 1:
+            run.fail(f"expected rejected_samples.{topic}.duplicate_id > 0 from the second 'agent 1', got {rej}")
+    if 1 in s.get("uavs_lost", []):
+        run.fail(f"expected agent 1 not to be lost because of its impostor, uavs_lost {s.get('uavs_lost')}")
+    for i in (2, 3):
+        if "duplicate_id" not in lt.read(os.path.join(run.out, "logs", f"agent-{i}.log")):
+            run.fail(f"expected agent {i} to reject the impostor's perceptions/claims as duplicate_id")
+    log(f"[{run.name}] impostor of agent 1 rejected: {rej}")
+
+
 CASES = {
+    "bad_samples": case_bad_samples,
     "kill_spare": case_kill_spare,
     "kill_land": case_kill_land,
     "term_restart": case_term_restart,

@@ -26,3 +26,4 @@ roundup_fault_test(kill_target 120)    # a target process killed: lost, removed,
 roundup_fault_test(kill_world 120)     # the world killed: the others exit 4, nothing hangs
 roundup_fault_test(realtime_kill 120)  # the detection bound on the realtime clock
 roundup_fault_test(chaos 120)          # --chaos 2: reproducible plan, recovery from each kill
+roundup_fault_test(bad_samples 120)    # roundup-forge: invalid samples rejected, run identical to roundup-sim; an impostor

@@ -382,7 +382,55 @@ def case_bad_samples():
     log(f"[{run.name}] impostor of agent 1 rejected: {rej}")
 
 
+def case_bad_input():
+    """Bad scenarios the first check did not cover, and bad fault specs: exit code 2, one message naming
+    the file, the key (or flag) and what is allowed, nothing spawned (no processes line, no logs)."""
+    (d,) = pick_domains(ARGS.index)
+    os.makedirs(ARGS.out, exist_ok=True)
+    files = {
+        "syntax": "name: syntax\nuav: {count: 3\n",
+        "type": "name: type\nuav:\n  count: [1, 2]\n",
+        "negative-radius": "name: neg\nuav:\n  radius: -1\n",
+        "k0": "name: k0\nallocation:\n  k: 0\n",
+        "crowded": "name: crowded\nuav: {count: 100}\narena: {width: 40, height: 40}\nstart: {min: 5, max: 35}\n",
+    }
+    paths = {}
+    for name, text in files.items():
+        paths[name] = os.path.join(ARGS.out, name + ".yaml")
+        with open(paths[name], "w") as f:
+            f.write(text)
+    smoke = scenario("smoke.yaml")
+    cases = [
+        ("syntax", paths["syntax"], [], ["syntax.yaml:3:1", "YAML syntax error"]),
+        ("type", paths["type"], [], ["type.yaml", "uav.count", "expected an integer"]),
+        ("negative-radius", paths["negative-radius"], [], ["uav.radius = -1", "must be > 0"]),
+        ("k0", paths["k0"], [], ["allocation.k = 0", "must be >= 1"]),
+        ("crowded", paths["crowded"], [], ["crowded.yaml", "uav.count", "too crowded"]),
+        # The world's own placement check, now made before anything is spawned.
+        ("placement", smoke, ["--set", "mission.capture_radius=150"], ["smoke.yaml", "cannot place 1 targets"]),
+        ("kill-role", smoke, ["--kill", "agnt:1@3"], ["--kill 'agnt:1@3'", "ROLE:ID@T", "unknown role"]),
+        ("kill-id", smoke, ["--kill", "agent:7@3"], ["--kill agent:7@3", "mission UAVs 1..3"]),
+        ("kill-time", smoke, ["--kill", "target:101@75"], ["--kill target:101@75", "time.t_max = 60"]),
+        ("restart-alive", smoke, ["--restart", "agent:1@5"], ["--restart agent:1@5", "not down"]),
+        ("chaos-n", smoke, ["--chaos", "4"], ["--chaos 4", "uav.count = 3"]),
+        ("chaos-window", smoke, ["--chaos", "1", "--chaos-window", "9:x"], ["--chaos-window '9:x'", "FROM:TO"]),
+    ]
+    for name, scen, extra, needles in cases:
+        run = Launch(f"bad-{name}", scen, d, extra, timeout=30).start()
+        run.wait()
+        run.expect_rc(2)
+        err = run.stderr()
+        for n in needles:
+            if n not in err:
+                run.fail(f"expected stderr to contain {n!r}")
+        if "processes:" in err or os.path.exists(os.path.join(run.out, "logs")):
+            run.fail("expected nothing to be spawned")
+        run.check_cleanup(expect_pids=False)
+        log(f"[{run.name}] exit 2: {err.strip().splitlines()[-1][:160] if err.strip() else ''}")
+
+
 CASES = {
+    "bad_input": case_bad_input,
     "bad_samples": case_bad_samples,
     "kill_spare": case_kill_spare,
     "kill_land": case_kill_land,

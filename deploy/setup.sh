@@ -14,6 +14,7 @@ packages=(
   libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   librsvg2-bin python3
+  clang-14 libclang-rt-14-dev
 )
 
 if [[ "${1:-}" != "--no-apt" ]]; then

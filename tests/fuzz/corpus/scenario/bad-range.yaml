@@ -1,0 +1,4 @@
+name: x
+uav:
+  radius: -1
+allocation: {k: 0}

@@ -1,0 +1,11 @@
+# The paper's study (Li et al. 2024, Figure 11): 9 mission UAVs vs 3 targets,
+# formation escape (the targets flee together on one heading), 10 dynamic
+# obstacles (r 5 m); arena 200 m, dt 0.1 s, T_max 60 s, starts in [20,180]^2.
+# Every other parameter takes its default (docs/parameters.md).
+name: formation-dynamic
+seed: 1
+target:
+  escape: formation
+obstacles:
+  static_count: 0
+  dynamic_count: 10

@@ -1,0 +1,2 @@
+name: x
+uav: {vmax: 3}

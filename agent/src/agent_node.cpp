@@ -201,6 +201,12 @@ int AgentApp::run() {
         spdlog::warn("the world process left the domain ({}); stopping commands",
                      ev.kind == dds::PeerEvent::Dropped ? "lease expired" : "it exited");
         world_lost_at = steady::now();
+      } else if (ev.name == dds::participant_name("world") && world_lost_at) {
+        // A world that stalled past its lease (a blocked transport) and came
+        // back is not dead: go on (docs/design-notes.md "Failures").
+        spdlog::warn("the world process is back after {:.1f} s; going on",
+                     std::chrono::duration<double>(steady::now() - *world_lost_at).count());
+        world_lost_at.reset();
       } else if (ev.kind == dds::PeerEvent::Dropped) {
         spdlog::info("peer {} lost (lease expired)", ev.name);
       }
@@ -260,7 +266,10 @@ int AgentApp::run() {
             if (id == opt_.id || is_target_id(id)) continue;
             const Perception* pe = perceptions[id].latest_at_or_before(k - 1);
             const Claim* cl = claims[id].latest_at_or_before(k - 1);
-            if ((!pe || pe->tick != k - 1) && k > 0 && lockstep && warned_late.insert(id).second)
+            const auto prev = clocks.find(k - 1);
+            const bool was_live = prev == clocks.end() ||
+                                  std::binary_search(prev->second.begin(), prev->second.end(), id);
+            if ((!pe || pe->tick != k - 1) && k > 0 && lockstep && was_live && warned_late.insert(id).second)
               spdlog::warn("tick {}: uav {}'s perception of tick {} did not arrive within {:.1f} s; "
                            "using its latest (warned once per peer)",
                            k, id, k - 1, p.runtime.peer_wait);

@@ -1,6 +1,7 @@
 #include "roundup/common/dds_node.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,6 +13,8 @@
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
 #include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "roundupPubSubTypes.h"
 #include "roundupTypeObject.h"
@@ -226,6 +229,24 @@ Node::Node(const NodeOptions& opt) : opt_(opt) {
   disc.leaseDuration_announcementperiod = to_duration(opt.lease_s / 3.0);
   disc.initial_announcements.count = 10;
   disc.initial_announcements.period = to_duration(0.05);
+  // The builtin transports (shared memory + UDPv4), with a larger shared-
+  // memory segment. A killed peer's port never releases the buffers queued
+  // to it (up to its 512-message queue); with the default 512 KB segment
+  // those fill a sender's whole segment within ~0.1 s of lockstep traffic
+  // and every process writing to the dead peer stalls until Fast DDS drops
+  // the port (1-2 s). 4 MB leaves room for that plus the live traffic
+  // (docs/design-notes.md "Failures and recovery"). Pages are touched only
+  // as used.
+  // ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4 only,
+  // no shared memory at all (slower, but immune to the stall above).
+  pqos.transport().use_builtin_transports = false;
+  const char* transport = std::getenv("ROUNDUP_DDS_TRANSPORT");
+  if (!transport || std::string(transport) != "udp") {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(opt.shm_segment_bytes);
+    pqos.transport().user_transports.push_back(shm);
+  }
+  pqos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       opt.domain, pqos, this, fdds::StatusMask::none());
   if (!participant_)

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   std::string window;
   app.add_option("--chaos-window", window, "FROM:TO simulated seconds of the --chaos kills "
                                            "(default 0.1:0.25 x time.t_max)");
+  app.add_option("--transport", opt.transport,
+                 "DDS transport of every process: shm (shared memory + UDP, default) or udp (UDP only)")
+      ->check(CLI::IsMember({"shm", "udp"}));
   app.add_flag("--plan", opt.plan_only, "check the scenario and the faults, print the fault plan, spawn nothing");
   app.add_option("--world-lost-wait", opt.world_lost_wait,
                  "after the world died: seconds the others have to exit by themselves")

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iostream>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -102,6 +103,19 @@ bool reap(Child& c, bool block) {
   return true;
 }
 
+// Fast DDS 2.9.1 can abort a process while it deletes its participant after
+// a peer was dropped (an assertion on a recycled proxy's lease timer in
+// PDP::check_remote_participant_liveliness, an upstream race). A process
+// that did its whole part (it logged the end of the run) and then aborted
+// there is reported, not counted as a crash.
+bool teardown_abort(const Child& c) {
+  if (c.signal != SIGABRT) return false;
+  std::ifstream in(c.log);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return text.find("the world ended the run") != std::string::npos &&
+         text.find("check_remote_participant_liveliness") != std::string::npos;
+}
+
 std::string describe_exit(const Child& c) {
   if (c.signal) return std::string("killed by signal ") + strsignal(c.signal);
   return "exit code " + std::to_string(c.exit_code);
@@ -152,7 +166,7 @@ bool lock_held(const fs::path& lock_file) {
 
 }  // namespace
 
-int clean_shm(int domain) {
+int clean_shm(int domain, bool segments) {
   // Fast DDS's shared-memory ports of a domain are named after its RTPS
   // ports, 7400 + 250 * domain + offset. A port file whose lock file is
   // missing or unlocked belongs to no live process: a process of this run
@@ -175,7 +189,7 @@ int clean_shm(int domain) {
                                  std::string("/dev/shm/sem.") + name + "_mutex"})
       if (fs::remove(f, ec)) ++removed;
   }
-  if (std::system("command -v fastdds >/dev/null 2>&1") == 0 &&
+  if (segments && std::system("command -v fastdds >/dev/null 2>&1") == 0 &&
       std::system("fastdds shm clean >/dev/null 2>&1") != 0) {
     // a failed clean leaves only unlocked segments behind; the next run retries
   }
@@ -242,6 +256,12 @@ int launch(const LaunchOptions& opt) {
       std::cerr << "roundup-launch: error: " << (fs::path(bin) / b).string() << " not found or not executable\n";
       return kLaunchCrashed;
     }
+
+  // The transport of every process of the run (dds_node.cpp reads it).
+  if (opt.transport == "udp")
+    setenv("ROUNDUP_DDS_TRANSPORT", "udp", 1);
+  else
+    unsetenv("ROUNDUP_DDS_TRANSPORT");
 
   // 2. The launcher's own participant: it reads the status for progress and,
   // when faults are planned, the clock (to inject them at their sim time,
@@ -323,6 +343,7 @@ int launch(const LaunchOptions& opt) {
   FaultLog flog(p);
   std::size_t next_fault = 0;
   int64_t tick_seen = -1;
+  int teardown_aborts = 0;
   const auto find_child = [&](const std::string& name) -> Child* {
     for (auto it = children.rbegin(); it != children.rend(); ++it)
       if (it->name == name && !it->replaced) return &*it;
@@ -402,7 +423,15 @@ int launch(const LaunchOptions& opt) {
       Child& c = children[i];
       if (reap(c, false)) {
         flog.exited(c.name, c.pid, steady::now());
-        if (i != world_i && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0)) {
+        // A killed process's port files, so that a restart (which may get
+        // the same participant id and port) does not open a dead port.
+        if (c.injected && c.signal == SIGKILL) clean_shm(opt.domain, false);
+        if (i != world_i && teardown_abort(c)) {
+          ++teardown_aborts;
+          std::cerr << (tty ? "\n" : "") << "roundup-launch: warning: " << c.name << " (pid " << c.pid
+                    << ") aborted in Fast DDS's participant teardown after the run ended (known Fast DDS "
+                    << "2.9.1 race, PDP::check_remote_participant_liveliness); not counted as a crash\n";
+        } else if (i != world_i && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0)) {
           crashed = true;
           std::cerr << (tty ? "\n" : "") << "roundup-launch: " << c.name << " (pid " << c.pid << ") "
                     << describe_exit(c) << " during the run; its log " << c.log << " ends with:\n"
@@ -432,7 +461,15 @@ int launch(const LaunchOptions& opt) {
   for (bool any = true; any && steady::now() < until;) {
     any = false;
     for (auto& c : children) {
-      if (reap(c, false)) flog.exited(c.name, c.pid, steady::now());
+      if (reap(c, false)) {
+        flog.exited(c.name, c.pid, steady::now());
+        if (teardown_abort(c)) {
+          ++teardown_aborts;
+          std::cerr << "roundup-launch: warning: " << c.name << " (pid " << c.pid
+                    << ") aborted in Fast DDS's participant teardown after the run ended (known Fast DDS "
+                    << "2.9.1 race, PDP::check_remote_participant_liveliness); not counted as a crash\n";
+        }
+      }
       any = any || c.running;
     }
     if (any) usleep(20000);
@@ -458,6 +495,7 @@ int launch(const LaunchOptions& opt) {
   // 5. Outcome.
   for (auto& c : children)
     if (&c != &world && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0) && !crashed &&
+        !teardown_abort(c) &&
         !(world_injected && c.exit_code == kExitPeerLost)) {
       crashed = true;
       std::cerr << "roundup-launch: " << c.name << " " << describe_exit(c) << "; see " << c.log << "\n"
@@ -481,7 +519,7 @@ int launch(const LaunchOptions& opt) {
     std::vector<ChildExit> exits;
     for (const auto& c : children)
       exits.push_back(ChildExit{c.name, c.pid, c.running, c.exit_code, c.signal, c.injected, c.replaced});
-    flog.write(out_dir, faults, exits, world_injected, next_fault);
+    flog.write(out_dir, faults, exits, world_injected, next_fault, teardown_aborts);
   }
 
   const fs::path summary_path = fs::path(out_dir) / "summary.json";

@@ -40,6 +40,7 @@ struct LaunchOptions {
   /// (participant lease) and exit by themselves (their --world-lost-exit)
   /// before the launcher stops them.
   double world_lost_wait = 10.0;
+  std::string transport = "shm";       ///< shm (shared memory + UDP, Fast DDS's default) | udp
   bool plan_only = false;               ///< --plan: print the checked fault plan, spawn nothing
 };
 
@@ -48,7 +49,9 @@ int launch(const LaunchOptions& opt);
 
 /// Remove the Fast DDS shared-memory files of `domain` that no live
 /// process holds (left by killed processes); returns how many were removed.
-int clean_shm(int domain);
+/// `segments`: also run `fastdds shm clean` for the unlocked data segments
+/// (a few hundred ms; the port files alone are removed at once).
+int clean_shm(int domain, bool segments = true);
 
 /// Ask a running launch() to stop its children (signal-safe: sets a flag).
 void request_stop();

@@ -86,11 +86,17 @@ int TargetApp::run() {
       msg::Command cmd = dds::to_msg(escape_command(*newest, index, p));
       command_w->write(&cmd);
     }
-    for (const auto& ev : node.take_peer_events())
-      if (ev.name == dds::participant_name("world") && ev.kind != dds::PeerEvent::Discovered) {
+    for (const auto& ev : node.take_peer_events()) {
+      if (ev.name != dds::participant_name("world")) continue;
+      if (ev.kind != dds::PeerEvent::Discovered) {
         spdlog::warn("the world process left the domain; stopping commands");
         world_lost_at = steady::now();
+      } else if (world_lost_at) {  // it stalled past its lease and came back
+        spdlog::warn("the world process is back after {:.1f} s; going on",
+                     std::chrono::duration<double>(steady::now() - *world_lost_at).count());
+        world_lost_at.reset();
       }
+    }
     if (world_lost_at &&
         std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
       spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,

@@ -11,6 +11,7 @@ The run helpers (domains, cleanup checks) are launch_test.py's. Standard library
 """
 
 import argparse
+import fcntl
 import json
 import os
 import re
@@ -98,10 +99,37 @@ def check_lost(run, s, uid, role="agent", kind="kill", realtime_scale=None):
     return f
 
 
+SEGMENT_RE = re.compile(r"^fastrtps_[0-9a-f]+$")
+
+
+def stale_segments():
+    """Fast DDS shared-memory segments (fastrtps_<hex>) whose lock no live process holds: left by a
+    killed process. Segments are not named after a domain, so a run is checked for new stale ones."""
+    stale = set()
+    for name in os.listdir("/dev/shm"):
+        if not SEGMENT_RE.match(name):
+            continue
+        try:
+            with open(os.path.join("/dev/shm", name + "_el"), "rb") as lock:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                fcntl.flock(lock, fcntl.LOCK_UN)
+        except BlockingIOError:
+            continue  # held: a live process's
+        except OSError:
+            pass
+        stale.add(name)
+    return stale
+
+
 def run_case(name, scen, d, extra, expect_rc=(0,), timeout=90):
+    before = stale_segments()
     run = Launch(name, scenario(scen), d, extra, timeout=timeout).start()
     run.wait()
     run.check_cleanup()
+    left = stale_segments() - before
+    if left:
+        run.fail(f"expected the launcher to remove the shared-memory segments of its killed processes; "
+                 f"new stale ones in /dev/shm: {sorted(left)}")
     run.expect_rc(*expect_rc)
     return run
 
@@ -117,7 +145,7 @@ def case_kill_spare():
     """12 vs 3 (spare pursuers): 1, 2 and 3 mission agents killed at T = 10 s; the mission still succeeds.
     The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them."""
     (d,) = pick_domains(ARGS.index)
-    for ids, extra in (([3], []), ([3, 7], []), ([3, 7, 11], ["--set", "runtime.tick_deadline=0.5"])):
+    for ids, extra in (([3], []), ([3, 7], []), ([3, 7, 11], ["--set", "runtime.tick_deadline=0.4"])):
         run = run_case(f"kill-spare-{len(ids)}", "dispersed-free.yaml", d,
                        ["--set", "uav.count=12", *kills(ids), *extra])
         s = run.summary()

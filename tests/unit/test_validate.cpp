@@ -45,7 +45,8 @@ TEST(Validate, Command) {
   EXPECT_EQ(validate(Command{77, 100, 1, 0}, e), Reject::UnknownId);
   EXPECT_EQ(validate(Command{1, 50, 1, 0}, e), Reject::StaleTick);
   EXPECT_EQ(validate(Command{1, 80, 1, 0}, e), Reject::Ok);  // 20 behind: still accepted
-  EXPECT_EQ(validate(Command{1, 103, 1, 0}, e), Reject::FutureTick);
+  EXPECT_EQ(validate(Command{1, 121, 1, 0}, e), Reject::FutureTick);
+  EXPECT_EQ(validate(Command{1, 120, 1, 0}, e), Reject::Ok);
   EXPECT_EQ(validate(Command{1, -5, 1, 0}, e), Reject::OutOfRange);
   // Before the run starts, no tick checks.
   EXPECT_EQ(validate(Command{1, 100000, 1, 0}, edge(-1)), Reject::Ok);

@@ -131,7 +131,7 @@ int WorldApp::run() {
   const auto period = std::chrono::duration<double>(p.time.dt / p.runtime.time_scale);
   std::vector<double> tick_ms;       // world compute per tick
   std::vector<double> wait_ms;       // lockstep: wait for commands per tick
-  uint64_t samples_in = 0, samples_out = 1, deadline_missed = 0;
+  uint64_t samples_in = 0, samples_out = 1, deadline_missed = 0, stalled_ticks = 0;
   const auto publish_events = [&] {
     for (const auto& e : world.take_new_events()) {
       msg::Event em = dds::to_msg(e);
@@ -149,18 +149,38 @@ int WorldApp::run() {
     status_w->write(&sm);
     ++samples_out;
   };
+  // A UAV whose participant left (clean exit) is lost at once. One whose
+  // lease expired is lost unless its command of the tick still arrives
+  // within kDropGrace (lockstep): a stalled receive path here (Fast DDS 2.9.1
+  // shared memory can stall for a second or two when a peer is killed -9)
+  // expires the leases of live peers too, and their queued commands come in
+  // right after. Realtime has no per-tick command to wait for: lost at once.
+  constexpr double kDropGrace = 0.25;
+  std::map<int, steady::time_point> dropped;  // id -> when its lease expired
   const auto handle_peers = [&] {
     for (const auto& ev : node.take_peer_events()) {
       std::string role;
       int id = -1;
-      if (ev.kind == dds::PeerEvent::Discovered || !dds::parse_participant_name(ev.name, role, id)) continue;
+      if (!dds::parse_participant_name(ev.name, role, id)) continue;
       if ((role == "agent" || role == "target") && roster_ids.count(id)) {
+        if (ev.kind == dds::PeerEvent::Discovered) {
+          if (dropped.erase(id))
+            spdlog::warn("uav {}: its participant is back after its lease expired (it had only stalled)", id);
+          continue;
+        }
         const auto live = world.live_ids();
-        if (std::binary_search(live.begin(), live.end(), id))
+        if (!std::binary_search(live.begin(), live.end(), id)) continue;
+        if (ev.kind == dds::PeerEvent::Dropped && lockstep)
+          dropped.emplace(id, steady::now());
+        else
           world.mark_lost(id, ev.kind == dds::PeerEvent::Dropped ? "participant lease expired"
                                                                  : "process left the domain");
       }
     }
+  };
+  const auto drop_due = [&](int id) {
+    const auto it = dropped.find(id);
+    return it != dropped.end() && seconds_since(it->second) >= kDropGrace;
   };
 
   // Claims are recorded in (tick, uav id) order just before each step, so
@@ -214,8 +234,9 @@ int WorldApp::run() {
     // most tick_deadline), realtime until the next wall-clock tick.
     std::map<int, Command> cmds;
     const auto t_wait = steady::now();
-    const auto deadline = lockstep ? t_wait + std::chrono::duration<double>(p.runtime.tick_deadline)
-                                   : next_tick + period;
+    auto deadline = lockstep ? t_wait + std::chrono::duration<double>(p.runtime.tick_deadline)
+                             : next_tick + period;
+    int extensions = 0;
     const std::set<int> expected(live.begin(), live.end());
     edge.tick = world.tick();
     while (!stop_.load()) {
@@ -237,20 +258,75 @@ int WorldApp::run() {
         bool all = true;
         // Only the UAVs sensed this tick: one that rejoined meanwhile
         // has no frame of this tick yet.
-        for (int id : world.live_ids())
-          if (expected.count(id) && !cmds.count(id)) all = false;
-        if (all) break;
+        std::size_t n = 0, silent = 0;
+        for (int id : world.live_ids()) {
+          if (!expected.count(id)) continue;
+          ++n;
+          if (cmds.count(id)) continue;
+          ++silent;
+          if (!drop_due(id)) all = false;
+        }
+        // More than half silent at once is a stalled transport rather than
+        // that many deaths (see below): wait for the deadline.
+        if (all && !(silent * 2 > n && extensions < 2)) break;
       }
       const auto now = steady::now();
-      if (now >= deadline) break;
+      bool graced = false;
+      if (!dropped.empty() && lockstep) {
+        // Wake up when the earliest grace ends.
+        for (const auto& [id, t] : dropped) {
+          const auto end = t + std::chrono::duration_cast<steady::duration>(std::chrono::duration<double>(kDropGrace));
+          if (end > now && end < deadline && !cmds.count(id)) {
+            node.wait(end - now);
+            graced = true;
+            break;
+          }
+        }
+        if (graced) continue;  // check again: the grace may be over, or its command there
+      }
+      if (now >= deadline) {
+        // More than half of the UAVs without a command of this tick: the
+        // transport (or this process) stalled, which a kill -9 of a peer can
+        // do for a second or two in Fast DDS 2.9.1's shared memory; that is
+        // not that many UAVs lost at once. Wait at most twice more, then
+        // declare them lost: this never dead-locks.
+        std::size_t n = 0, silent = 0;
+        for (int id : world.live_ids())
+          if (expected.count(id)) {
+            ++n;
+            silent += cmds.count(id) ? 0 : 1;
+          }
+        if (lockstep && silent * 2 > n && extensions < 2) {
+          ++extensions;
+          ++stalled_ticks;
+          spdlog::warn("tick {}: {} of {} UAVs silent for {:.1f} s: the transport stalled; waiting {:.1f} s "
+                       "more ({} of 2)",
+                       world.tick(), silent, n, p.runtime.tick_deadline * extensions, p.runtime.tick_deadline,
+                       extensions);
+          deadline = now + std::chrono::duration<double>(p.runtime.tick_deadline);
+          continue;
+        }
+        break;
+      }
       node.wait(deadline - now);
     }
     if (stop_.load()) break;
     if (lockstep) {
-      for (int id : world.live_ids())
-        if (expected.count(id) && !cmds.count(id))
+      for (int id : world.live_ids()) {
+        if (!expected.count(id)) continue;
+        if (cmds.count(id)) {
+          // Its last command came in after its lease expired: it is lost if
+          // the next one does not come within the grace either.
+          const auto d = dropped.find(id);
+          if (d != dropped.end()) d->second = steady::now();
+          continue;
+        }
+        if (dropped.erase(id))
+          world.mark_lost(id, "participant lease expired");
+        else
           world.mark_lost(id, "no command for tick " + std::to_string(world.tick()) + " within " +
                                   fmt::format("{:.1f}", p.runtime.tick_deadline) + " s");
+      }
       wait_ms.push_back(std::chrono::duration<double, std::milli>(steady::now() - t_wait).count());
     } else {
       // Zero-order hold: a UAV without a new command keeps its last one.
@@ -306,6 +382,7 @@ int WorldApp::run() {
   if (stop_.load() && !world.finished()) world.set_extra("outcome", "\"interrupted\"");
   world.set_extra("command_deadlines_missed", std::to_string(deadline_missed));
   world.set_extra("rejected_samples", rejects.json());
+  world.set_extra("lockstep_stall_extensions", std::to_string(stalled_ticks));
   if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
   if (!opt_.out_dir.empty()) {
     world.write_outputs(opt_.out_dir);

@@ -49,9 +49,10 @@ struct Edge {
   int target_count = 0;
   /// The receiver's current tick; -1 before the run starts (tick checks skipped).
   int64_t tick = -1;
-  /// Ticks behind `tick` still accepted; `ahead` ticks ahead.
+  /// Ticks behind `tick` still accepted; `ahead` ticks ahead (a receiver
+  /// whose clock lags, stalled for a moment, still takes its peers' samples).
   int64_t behind = 20;
-  int64_t ahead = 2;
+  int64_t ahead = 20;
 
   /// From the run's parameters and roster.
   static Edge from(const Params& p, const std::vector<RosterEntry>& roster);

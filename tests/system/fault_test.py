@@ -34,6 +34,7 @@ LOCKSTEP_DETECT_SIM_S = 0.2
 REAGREE_TICKS = 2
 WORLD_LOST_EXIT_S = 3.0  # the agents' and targets' default --world-lost-exit
 LEASE_S = 1.5
+UDP = ["--transport", "udp"]
 
 
 def events(run):
@@ -145,14 +146,17 @@ def case_kill_spare():
     """12 vs 3 (spare pursuers): 1, 2 and 3 mission agents killed at T = 10 s; the mission still succeeds.
     The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them."""
     (d,) = pick_domains(ARGS.index)
-    for ids, extra in (([3], []), ([3, 7], []), ([3, 7, 11], ["--set", "runtime.tick_deadline=0.4"])):
+    # Simultaneous kills run over UDP: on shared memory, Fast DDS 2.9.1 can stall every process's DDS
+    # traffic for 1.5-3 s after a kill -9 (docs/design-notes.md "Failures and recovery"), which the
+    # world rides out but which breaks the detection bound.
+    for ids, extra in (([3], []), ([3, 7], UDP), ([3, 7, 11], ["--set", "runtime.tick_deadline=0.4", *UDP])):
         run = run_case(f"kill-spare-{len(ids)}", "dispersed-free.yaml", d,
                        ["--set", "uav.count=12", *kills(ids), *extra])
         s = run.summary()
         run.check_mission_ok(s)
         for i in ids:
             f = check_lost(run, s, i)
-            if extra and "no command for tick" not in f.get("lost_reason", ""):
+            if "runtime.tick_deadline=0.4" in extra and "no command for tick" not in f.get("lost_reason", ""):
                 run.fail(f"expected the tick deadline to declare uav {i} lost, got reason {f.get('lost_reason')!r}")
         if s.get("fault_summary", {}).get("uavs_lost") != len(ids):
             run.fail(f"expected fault_summary uavs_lost {len(ids)}, got {s.get('fault_summary')}")
@@ -165,7 +169,7 @@ def case_kill_land():
     (d,) = pick_domains(ARGS.index)
     for ids in ([3], [3, 7], [3, 7, 8]):
         run = run_case(f"kill-land-{len(ids)}", "dispersed-free.yaml", d,
-                       ["--set", "mission.on_capture=land", *kills(ids)])
+                       ["--set", "mission.on_capture=land", *kills(ids), *(UDP if len(ids) > 1 else [])])
         s = run.summary()
         run.check_mission_ok(s)
         for i in ids:
@@ -271,7 +275,7 @@ def case_chaos():
     """--chaos 2 --chaos-seed 7 in 5-12 s: the plan is the same every time (--plan), the run injects exactly it and
     recovers from each kill; 12 vs 3 still succeeds."""
     (d,) = pick_domains(ARGS.index)
-    args = ["--set", "uav.count=12", "--chaos", "2", "--chaos-seed", "7", "--chaos-window", "5:12"]
+    args = ["--set", "uav.count=12", "--chaos", "2", "--chaos-seed", "7", "--chaos-window", "5:12", *UDP]
     plans = []
     for _ in range(2):
         r = subprocess.run([ARGS.launch, scenario("dispersed-free.yaml"), *args, "--plan"], capture_output=True,

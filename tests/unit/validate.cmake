@@ -1,4 +1,5 @@
 # Edge validation of samples (common/validate) and roundup-launch's fault
-# specs (deploy/launch/faults): pure unit tests.
+# specs (deploy/launch/faults), World::rejoin: pure unit tests.
 roundup_gtest(test_validate unit SOURCES unit/test_validate.cpp LIBS roundup_common)
 roundup_gtest(test_faults unit SOURCES unit/test_faults.cpp LIBS roundup_launch_lib)
+roundup_gtest(test_rejoin unit SOURCES unit/test_rejoin.cpp LIBS roundup_world_core)

@@ -33,6 +33,7 @@ const char* topic_name(TopicKind k) {
     case TopicKind::State: return "roundup/state";
     case TopicKind::Perception: return "roundup/perception";
     case TopicKind::Claim: return "roundup/claim";
+    case TopicKind::Bid: return "roundup/bid";
     case TopicKind::Event: return "roundup/event";
     case TopicKind::Status: return "roundup/status";
   }
@@ -43,7 +44,8 @@ const std::vector<TopicKind>& all_topics() {
   static const std::vector<TopicKind> all = {
       TopicKind::Scenario, TopicKind::Clock,      TopicKind::Sensor,
       TopicKind::Command,  TopicKind::State,      TopicKind::Perception,
-      TopicKind::Claim,    TopicKind::Event,      TopicKind::Status};
+      TopicKind::Claim,    TopicKind::Bid,        TopicKind::Event,
+      TopicKind::Status};
   return all;
 }
 
@@ -64,6 +66,7 @@ fdds::TypeSupport type_support(TopicKind k) {
     case TopicKind::State: return fdds::TypeSupport(new StatePubSubType());
     case TopicKind::Perception: return fdds::TypeSupport(new PerceptionPubSubType());
     case TopicKind::Claim: return fdds::TypeSupport(new ClaimPubSubType());
+    case TopicKind::Bid: return fdds::TypeSupport(new BidPubSubType());
     case TopicKind::Event: return fdds::TypeSupport(new EventPubSubType());
     case TopicKind::Status: return fdds::TypeSupport(new StatusPubSubType());
   }
@@ -72,7 +75,7 @@ fdds::TypeSupport type_support(TopicKind k) {
 
 bool keyed(TopicKind k) {
   return k == TopicKind::Sensor || k == TopicKind::Command || k == TopicKind::State ||
-         k == TopicKind::Perception || k == TopicKind::Claim;
+         k == TopicKind::Perception || k == TopicKind::Claim || k == TopicKind::Bid;
 }
 
 // DESIGN.md "Topics": reliability, durability and history of each topic.
@@ -121,6 +124,12 @@ TopicQos topic_qos(TopicKind k) {
       // taken tick k, and the decision of tick k+1 needs exactly tick k;
       // and forged samples of the same uav_id must not push it out.
       q.reader_depth = 16;
+      q.periodic = true;
+      break;
+    case TopicKind::Bid:
+      // As main has it (the auction's rounds rely on it; not yet hardened
+      // against forged bids, see docs/design-notes.md "Bad samples").
+      q.reader_depth = 4;
       q.periodic = true;
       break;
     case TopicKind::Clock:
@@ -373,13 +382,20 @@ void Node::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscove
         break;
       default: return;
     }
+    // Who owns a name (check_source): participants in discovery order. A
+    // dropped one (lease expired) is kept, marked: it may only have stalled
+    // and its data may keep coming; a removed one (clean exit) is forgotten.
     const Prefix prefix = info.info.m_guid.guidPrefix;
     auto& same = by_name_[ev.name];
     if (ev.kind == PeerEvent::Discovered) {
       if (!name_of_.count(prefix)) same.push_back(prefix);
       name_of_[prefix] = ev.name;
+      dropped_.erase(prefix);
+    } else if (ev.kind == PeerEvent::Dropped) {
+      dropped_.insert(prefix);
     } else {
       name_of_.erase(prefix);
+      dropped_.erase(prefix);
       same.erase(std::remove(same.begin(), same.end(), prefix), same.end());
     }
     peer_events_.push_back(ev);
@@ -393,9 +409,14 @@ SourceCheck Node::check_source(const fdds::InstanceHandle_t& publication, const 
   std::lock_guard<std::mutex> lk(peers_mu_);
   const auto it = name_of_.find(prefix);
   if (it == name_of_.end() || it->second != expected) return SourceCheck::Foreign;
+  // The owner: the first live participant with the name; if every one was
+  // dropped, the newest (a stalled one whose data still comes).
   const auto same = by_name_.find(expected);
-  return same != by_name_.end() && !same->second.empty() && same->second.front() == prefix ? SourceCheck::Ok
-                                                                                          : SourceCheck::Duplicate;
+  if (same == by_name_.end() || same->second.empty()) return SourceCheck::Foreign;
+  const auto live = std::find_if(same->second.begin(), same->second.end(),
+                                 [&](const Prefix& q) { return !dropped_.count(q); });
+  const Prefix owner = live != same->second.end() ? *live : same->second.back();
+  return owner == prefix ? SourceCheck::Ok : SourceCheck::Duplicate;
 }
 
 std::string Node::source_name(const fdds::InstanceHandle_t& publication) const {

@@ -98,7 +98,30 @@ Reject validate(const Claim& c, const Edge& e) {
   ROUNDUP_CHECK(c.escape_mode <= 2, Reject::OutOfRange);
   if (c.slot >= 0)
     if (Reject r = position(c.slot_position, e); r != Reject::Ok) return r;
+  ROUNDUP_CHECK(c.candidates.size() <= 256, Reject::Oversized);
+  for (const auto& k : c.candidates) {
+    ROUNDUP_CHECK(is_finite(k.cost), Reject::NotFinite);
+    if (k.cluster != -1)
+      if (Reject r = id_role(k.cluster, Role::Target, e); r != Reject::Ok) return r;
+    ROUNDUP_CHECK(k.slot >= -1 && k.slot < 256, Reject::OutOfRange);
+  }
   return tick_window(c.tick, e);
+}
+
+Reject validate(const Bid& b, const Edge& e) {
+  if (Reject r = id_role(b.uav_id, Role::Mission, e); r != Reject::Ok) return r;
+  ROUNDUP_CHECK(is_finite(b.price), Reject::NotFinite);
+  if (b.cluster_key != -1)
+    if (Reject r = id_role(b.cluster_key, Role::Target, e); r != Reject::Ok) return r;
+  ROUNDUP_CHECK(b.slot >= -1 && b.slot < 256, Reject::OutOfRange);
+  ROUNDUP_CHECK(b.prices.size() <= 256, Reject::Oversized);
+  for (const auto& sp : b.prices) {
+    ROUNDUP_CHECK(is_finite(sp.price), Reject::NotFinite);
+    if (sp.cluster_key != -1)
+      if (Reject r = id_role(sp.cluster_key, Role::Target, e); r != Reject::Ok) return r;
+    ROUNDUP_CHECK(sp.slot >= -1 && sp.slot < 256, Reject::OutOfRange);
+  }
+  return tick_window(b.tick, e);
 }
 
 Reject validate(const Perception& p, const Edge& e) {

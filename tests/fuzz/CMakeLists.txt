@@ -29,7 +29,7 @@ target_compile_options(fuzz_scenario PRIVATE ${FUZZ_FLAGS})
 target_link_options(fuzz_scenario PRIVATE ${FUZZ_FLAGS})
 target_link_libraries(fuzz_scenario PRIVATE fuzz_common)
 
-foreach(kind command claim perception sensor clock)
+foreach(kind command claim perception sensor bid clock)
   add_executable(fuzz_${kind} fuzz_validate.cpp)
   target_compile_definitions(fuzz_${kind} PRIVATE FUZZ_${kind})
   target_compile_options(fuzz_${kind} PRIVATE ${FUZZ_FLAGS})

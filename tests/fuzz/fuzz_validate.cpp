@@ -1,6 +1,6 @@
 // Fuzz targets: the sample validators (common/validate.hpp), one binary per
 // validator (FUZZ_command, FUZZ_claim, FUZZ_perception, FUZZ_sensor,
-// FUZZ_clock). The input builds a sample with arbitrary numbers (NaN,
+// FUZZ_bid, FUZZ_clock). The input builds a sample with arbitrary numbers (NaN,
 // infinities, huge values), ids and sequence lengths; the validator must
 // not crash, and what it accepts must hold what the cores rely on: finite
 // numbers, ids of the roster with the right role, bounded sequences, ticks
@@ -101,7 +101,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   c.slot_position = any_vec(in);
   c.cost = any_double(in);
   c.escape_mode = in.ConsumeIntegral<uint8_t>();
+  const int nc = in.ConsumeIntegralInRange<int>(0, 300);
+  for (int j = 0; j < nc && in.remaining_bytes() > 0; ++j)
+    c.candidates.push_back(Claim::SlotCost{any_id(in), in.ConsumeIntegralInRange<int>(-2, 300), any_double(in)});
   if (validate(c, e) == Reject::Ok) {
+    require(c.candidates.size() <= 256, "bounded candidates");
+    for (const auto& k : c.candidates)
+      require(std::isfinite(k.cost) && k.slot >= -1 && (k.cluster == -1 || is(e, k.cluster, Role::Target)),
+              "candidate slot");
     require(is(e, c.uav_id, Role::Mission), "claim of a mission UAV");
     require(c.target_id == -1 || is(e, c.target_id, Role::Target), "claimed target is a target");
     require(c.cluster == -1 || is(e, c.cluster, Role::Target), "cluster key is a target");
@@ -156,6 +163,28 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
               "obstacle detection");
     require(in_window(f.tick, e), "frame tick in the window");
   }
+#elif defined(FUZZ_bid)
+  Bid b;
+  b.uav_id = any_id(in);
+  b.tick = any_tick(in);
+  b.layout = in.ConsumeIntegral<uint64_t>();
+  b.round = in.ConsumeIntegral<uint32_t>();
+  b.cluster_key = any_id(in);
+  b.slot = in.ConsumeBool() ? in.ConsumeIntegralInRange<int>(-2, 12) : in.ConsumeIntegral<int>();
+  b.price = any_double(in);
+  const int n = in.ConsumeIntegralInRange<int>(0, 300);
+  for (int j = 0; j < n && in.remaining_bytes() > 0; ++j)
+    b.prices.push_back(SlotPrice{any_id(in), in.ConsumeIntegralInRange<int>(-2, 300), any_double(in)});
+  if (validate(b, e) == Reject::Ok) {
+    require(is(e, b.uav_id, Role::Mission), "bid of a mission UAV");
+    require(std::isfinite(b.price), "finite price");
+    require(b.cluster_key == -1 || is(e, b.cluster_key, Role::Target), "bid cluster is a target");
+    require(b.slot >= -1 && b.prices.size() <= 256, "bid fields in range");
+    for (const auto& sp : b.prices)
+      require(std::isfinite(sp.price) && sp.slot >= -1 && (sp.cluster_key == -1 || is(e, sp.cluster_key, Role::Target)),
+              "slot price");
+    require(in_window(b.tick, e), "bid tick in the window");
+  }
 #elif defined(FUZZ_clock)
   const int64_t tick = any_tick(in);
   std::vector<int> live;
@@ -172,7 +201,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
   }
 #else
-#error "define one of FUZZ_command, FUZZ_claim, FUZZ_perception, FUZZ_sensor, FUZZ_clock"
+#error "define one of FUZZ_command, FUZZ_claim, FUZZ_perception, FUZZ_sensor, FUZZ_bid, FUZZ_clock"
 #endif
   return 0;
 }

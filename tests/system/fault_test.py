@@ -188,10 +188,10 @@ def case_term_restart():
         run.fail(f"expected a terminated agent to be lost because it left the domain, got {f.get('lost_reason')!r}")
 
     # Realtime (2x): a lockstep run would be over before the new process has discovered its peers
-    # (0.2-0.5 s of wall time are 40-100 lockstep ticks).
+    # (0.2-0.5 s of wall time are 40-100 lockstep ticks). Over UDP: see case_kill_spare.
     run = run_case("restart", "dispersed-free.yaml", d,
                    ["--clock", "realtime", "--set", "runtime.time_scale=2", "--set", "uav.count=12",
-                    "--kill", "agent:3@6", "--restart", "agent:3@9"])
+                    "--kill", "agent:3@6", "--restart", "agent:3@9", *UDP])
     s = run.summary()
     run.check_mission_ok(s)
     check_lost(run, s, 3, realtime_scale=2)

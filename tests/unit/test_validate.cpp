@@ -89,6 +89,51 @@ TEST(Validate, Claim) {
   EXPECT_EQ(validate(b, e), Reject::Ok);
 }
 
+TEST(Validate, ClaimCandidates) {
+  const Edge e = edge();
+  Claim c;
+  c.uav_id = 2;
+  c.tick = 100;
+  c.candidates.push_back(Claim::SlotCost{101, 0, 3.5});
+  EXPECT_EQ(validate(c, e), Reject::Ok);
+  c.candidates[0].cost = kNan;
+  EXPECT_EQ(validate(c, e), Reject::NotFinite);
+  c.candidates[0] = Claim::SlotCost{4, 0, 1.0};  // a mission UAV as a cluster
+  EXPECT_EQ(validate(c, e), Reject::WrongRole);
+  c.candidates.assign(257, Claim::SlotCost{101, 0, 1.0});
+  EXPECT_EQ(validate(c, e), Reject::Oversized);
+}
+
+TEST(Validate, Bid) {
+  const Edge e = edge();
+  Bid b;
+  b.uav_id = 5;
+  b.tick = 100;
+  b.cluster_key = 102;
+  b.slot = 1;
+  b.price = 2.5;
+  b.prices.push_back(SlotPrice{102, 1, 2.5});
+  EXPECT_EQ(validate(b, e), Reject::Ok);
+  Bid x = b;
+  x.price = kInf;
+  EXPECT_EQ(validate(x, e), Reject::NotFinite);
+  x = b;
+  x.uav_id = 101;
+  EXPECT_EQ(validate(x, e), Reject::WrongRole);
+  x = b;
+  x.prices[0].cluster_key = 999;
+  EXPECT_EQ(validate(x, e), Reject::UnknownId);
+  x = b;
+  x.prices[0].price = kNan;
+  EXPECT_EQ(validate(x, e), Reject::NotFinite);
+  x = b;
+  x.slot = -3;
+  EXPECT_EQ(validate(x, e), Reject::OutOfRange);
+  x = b;
+  x.tick = 500;
+  EXPECT_EQ(validate(x, e), Reject::FutureTick);
+}
+
 TEST(Validate, Perception) {
   const Edge e = edge();
   Perception pe;

@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,7 @@ namespace roundup::dds {
 namespace fdds = eprosima::fastdds::dds;
 
 /// The topics of DESIGN.md ("Topics").
-enum class TopicKind { Scenario, Clock, Sensor, Command, State, Perception, Claim, Event, Status };
+enum class TopicKind { Scenario, Clock, Sensor, Command, State, Perception, Claim, Bid, Event, Status };
 
 /// "roundup/scenario", ...
 const char* topic_name(TopicKind k);
@@ -127,7 +128,8 @@ class Node : public fdds::DomainParticipantListener {
   std::map<std::string, int> peers_;  // name -> count of live participants with it
   using Prefix = eprosima::fastrtps::rtps::GuidPrefix_t;
   std::map<Prefix, std::string> name_of_;                // live participant -> its name
-  std::map<std::string, std::vector<Prefix>> by_name_;   // name -> live participants, in discovery order
+  std::map<std::string, std::vector<Prefix>> by_name_;   // name -> participants, in discovery order
+  std::set<Prefix> dropped_;                             // of those, the ones whose lease expired
   std::atomic<uint64_t> written_{0};
 };
 

@@ -63,6 +63,7 @@ struct Edge {
 Reject validate(const Command& c, const Edge& e);
 Reject validate(const Claim& c, const Edge& e);
 Reject validate(const Perception& p, const Edge& e);
+Reject validate(const Bid& b, const Edge& e);
 /// A sensor frame for `own_id` (a frame for another id is UnknownId).
 Reject validate(const SensorFrame& f, int own_id, const Edge& e);
 /// A clock sample: tick >= 0, not behind e.tick by more than e.behind, live

@@ -228,6 +228,31 @@ UavIdFilterFactory& uav_id_filter_factory() {
 
 }  // namespace
 
+namespace {
+
+// The builtin transports (shared memory + UDPv4), with a larger shared-
+// memory segment. A killed peer's port never releases the buffers queued to
+// it (up to its 512-message queue); with the default 512 KB segment those
+// fill a sender's whole segment within ~0.1 s of lockstep traffic and every
+// process writing to the dead peer stalls until Fast DDS drops the port
+// (docs/design-notes.md "Failures and recovery"). Pages are touched only as
+// used. ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4
+// only. Only when the QoS still has the builtin transports: transports set
+// otherwise (an XML profile, say) are left alone.
+void apply_transports(fdds::DomainParticipantQos& pqos, const NodeOptions& opt) {
+  if (!pqos.transport().use_builtin_transports || !pqos.transport().user_transports.empty()) return;
+  pqos.transport().use_builtin_transports = false;
+  const char* transport = std::getenv("ROUNDUP_DDS_TRANSPORT");
+  if (!transport || std::string(transport) != "udp") {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(opt.shm_segment_bytes);
+    pqos.transport().user_transports.push_back(shm);
+  }
+  pqos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+}
+
+}  // namespace
+
 Node::Node(const NodeOptions& opt) : opt_(opt) {
   registerroundupTypes();
   fdds::DomainParticipantQos pqos = fdds::PARTICIPANT_QOS_DEFAULT;
@@ -238,24 +263,7 @@ Node::Node(const NodeOptions& opt) : opt_(opt) {
   disc.leaseDuration_announcementperiod = to_duration(opt.lease_s / 3.0);
   disc.initial_announcements.count = 10;
   disc.initial_announcements.period = to_duration(0.05);
-  // The builtin transports (shared memory + UDPv4), with a larger shared-
-  // memory segment. A killed peer's port never releases the buffers queued
-  // to it (up to its 512-message queue); with the default 512 KB segment
-  // those fill a sender's whole segment within ~0.1 s of lockstep traffic
-  // and every process writing to the dead peer stalls until Fast DDS drops
-  // the port (1-2 s). 4 MB leaves room for that plus the live traffic
-  // (docs/design-notes.md "Failures and recovery"). Pages are touched only
-  // as used.
-  // ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4 only,
-  // no shared memory at all (slower, but immune to the stall above).
-  pqos.transport().use_builtin_transports = false;
-  const char* transport = std::getenv("ROUNDUP_DDS_TRANSPORT");
-  if (!transport || std::string(transport) != "udp") {
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(opt.shm_segment_bytes);
-    pqos.transport().user_transports.push_back(shm);
-  }
-  pqos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  apply_transports(pqos, opt);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       opt.domain, pqos, this, fdds::StatusMask::none());
   if (!participant_)

@@ -15,6 +15,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   librsvg2-bin python3
   clang-14 libclang-rt-14-dev
+  cyclonedds-dev cyclonedds-tools iproute2 nftables
 )
 
 if [[ "${1:-}" != "--no-apt" ]]; then

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <spdlog/spdlog.h>
@@ -13,6 +14,7 @@
 #include "roundup/common/process.hpp"
 #include "roundup/common/session.hpp"
 #include "roundup/common/stats.hpp"
+#include "roundup/common/validate.hpp"
 
 namespace roundup::agent {
 
@@ -67,8 +69,28 @@ int AgentApp::run() {
   spec.timeout_s = opt_.startup_timeout;
   // Every mission UAV's perception/claim (its own included), the world's
   // sensor and clock writers, and the world's command reader.
+  // A process that starts during a run (a restart) needs only the mission
+  // UAVs still live: the newest clock tells which (itself counted).
+  std::optional<std::vector<int>> running_live;
+  std::vector<msg::Clock> early_clock;
+  std::vector<dds::fdds::InstanceHandle_t> early_from;
   spec.discovered = [&](const dds::ScenarioInfo& s) {
-    const int n = s.params.uav.count;
+    early_clock.clear();
+    early_from.clear();
+    dds::take_all(clock_r, early_clock, early_from);
+    const Edge edge = Edge::from(s.params, s.roster);
+    for (std::size_t i = 0; i < early_clock.size(); ++i) {
+      const auto& c = early_clock[i];
+      std::vector<int> live(c.live_ids().begin(), c.live_ids().end());
+      if (!c.finished() && validate_clock(c.tick(), live, edge) == Reject::Ok &&
+          node.check_source(early_from[i], dds::participant_name("world")) == dds::SourceCheck::Ok)
+        running_live = std::move(live);
+    }
+    int n = s.params.uav.count;
+    if (running_live) {
+      n = 1;
+      for (int id : *running_live) n += (id != opt_.id && !is_target_id(id)) ? 1 : 0;
+    }
     const bool bids = s.params.method != Method::Auction ||
                       (dds::matched(bid_r) >= n && dds::matched(bid_w) >= n);
     return dds::matched(perception_r) >= n && dds::matched(claim_r) >= n && dds::matched(perception_w) >= n &&
@@ -84,6 +106,7 @@ int AgentApp::run() {
   const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
   if (!joined.info) return joined.exit_code;
   const Params& p = joined.info->params;
+  if (running_live) spdlog::info("joined a run under way (a restart): {} UAVs live", running_live->size());
 
   AgentCore core(opt_.id, p);
   std::map<int64_t, std::vector<int>> clocks;  // tick -> live ids
@@ -94,7 +117,30 @@ int AgentApp::run() {
   std::set<int> warned_disagree;
   int64_t out_of_range_ticks = 0;
   std::set<int> warned_late;
+  std::set<int64_t> warned_clock;
   bool finished = false;
+  // The world's roster changes, as every survivor sees them (the clock's
+  // live ids): logged once per change, the allocation follows at once.
+  std::vector<int> last_live;
+  int64_t last_live_tick = -1;
+  const auto log_live_changes = [&](int64_t tick, const std::vector<int>& live) {
+    if (tick <= last_live_tick) return;
+    if (last_live_tick >= 0) {
+      for (int id : last_live)
+        if (!std::binary_search(live.begin(), live.end(), id))
+          spdlog::warn("tick {}: uav {} is no longer live (declared lost by the world); allocating without it",
+                       tick, id);
+      for (int id : live)
+        if (!std::binary_search(last_live.begin(), last_live.end(), id))
+          spdlog::info("tick {}: uav {} is live again; allocating with it", tick, id);
+    }
+    last_live = live;
+    last_live_tick = tick;
+  };
+  Edge edge = Edge::from(p, joined.info->roster);
+  RejectLog rejects;
+  std::vector<dds::fdds::InstanceHandle_t> from;
+  const std::string world_name = dds::participant_name("world");
   std::optional<steady::time_point> world_lost_at;
   steady::time_point frame_arrived{};  // when the oldest pending frame arrived
   std::vector<double> compute_ms;
@@ -123,28 +169,66 @@ int AgentApp::run() {
     perception_in.clear();
     claim_in.clear();
     bid_in.clear();
-    dds::take_all(clock_r, clock_in);
-    dds::take_all(sensor_r, sensor_in);
-    dds::take_all(perception_r, perception_in);
-    dds::take_all(claim_r, claim_in);
-    dds::take_all(bid_r, bid_in);
-    for (const auto& c : clock_in) {
+    from.clear();
+    // Every sample is checked at the edge (validate.hpp): content, and that
+    // it comes from the participant that may write it.
+    dds::take_all(clock_r, clock_in, from);
+    for (std::size_t i = 0; i < clock_in.size(); ++i) {
+      const auto& c = clock_in[i];
+      std::vector<int> live(c.live_ids().begin(), c.live_ids().end());
+      if (!dds::accept_sample(node, rejects, "clock", validate_clock(c.tick(), live, edge), -1, from[i], world_name))
+        continue;
       if (c.finished()) finished = true;
-      clocks[c.tick()] = std::vector<int>(c.live_ids().begin(), c.live_ids().end());
+      if (!c.finished()) log_live_changes(c.tick(), live);
+      edge.tick = std::max(edge.tick, c.tick());
+      clocks[c.tick()] = std::move(live);
       while (clocks.size() > 8) clocks.erase(clocks.begin());
     }
-    for (const auto& m : sensor_in) {
-      frames[m.tick()] = dds::from_msg(m);
+    from.clear();
+    dds::take_all(sensor_r, sensor_in, from);
+    for (std::size_t i = 0; i < sensor_in.size(); ++i) {
+      SensorFrame f = dds::from_msg(sensor_in[i]);
+      if (!dds::accept_sample(node, rejects, "sensor", validate(f, opt_.id, edge), f.uav_id, from[i], world_name))
+        continue;
+      frames[f.tick] = std::move(f);
       if (frames.size() == 1) frame_arrived = steady::now();
+      while (frames.size() > 64) frames.erase(std::prev(frames.end()));  // never more than a few are pending
     }
-    for (const auto& m : perception_in) perceptions[m.uav_id()].put(dds::from_msg(m));
-    for (const auto& m : claim_in) claims[m.uav_id()].put(dds::from_msg(m));
-    for (const auto& m : bid_in) bids[m.uav_id()].put(dds::from_msg(m));
+    from.clear();
+    dds::take_all(perception_r, perception_in, from);
+    for (std::size_t i = 0; i < perception_in.size(); ++i) {
+      Perception m = dds::from_msg(perception_in[i]);
+      if (dds::accept_sample(node, rejects, "perception", validate(m, edge), m.uav_id, from[i],
+                             dds::uav_participant(m.uav_id)))
+        perceptions[m.uav_id].put(m);
+    }
+    from.clear();
+    dds::take_all(claim_r, claim_in, from);
+    for (std::size_t i = 0; i < claim_in.size(); ++i) {
+      Claim m = dds::from_msg(claim_in[i]);
+      if (dds::accept_sample(node, rejects, "claim", validate(m, edge), m.uav_id, from[i],
+                             dds::uav_participant(m.uav_id)))
+        claims[m.uav_id].put(m);
+    }
+    from.clear();
+    dds::take_all(bid_r, bid_in, from);
+    for (std::size_t i = 0; i < bid_in.size(); ++i) {
+      Bid m = dds::from_msg(bid_in[i]);
+      if (dds::accept_sample(node, rejects, "bid", validate(m, edge), m.uav_id, from[i],
+                             dds::uav_participant(m.uav_id)))
+        bids[m.uav_id].put(m);
+    }
     for (const auto& ev : node.take_peer_events()) {
       if (ev.name == dds::participant_name("world") && ev.kind != dds::PeerEvent::Discovered) {
         spdlog::warn("the world process left the domain ({}); stopping commands",
                      ev.kind == dds::PeerEvent::Dropped ? "lease expired" : "it exited");
         world_lost_at = steady::now();
+      } else if (ev.name == dds::participant_name("world") && world_lost_at) {
+        // A world that stalled past its lease (a blocked transport) and came
+        // back is not dead: go on (docs/design-notes.md "Failures").
+        spdlog::warn("the world process is back after {:.1f} s; going on",
+                     std::chrono::duration<double>(steady::now() - *world_lost_at).count());
+        world_lost_at.reset();
       } else if (ev.kind == dds::PeerEvent::Dropped) {
         spdlog::info("peer {} lost (lease expired)", ev.name);
       }
@@ -155,7 +239,8 @@ int AgentApp::run() {
     }
     if (world_lost_at &&
         std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
-      spdlog::error("no world for {:.1f} s: exiting", opt_.world_lost_exit);
+      spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,
+                    static_cast<int>(kExitPeerLost));
       return kExitPeerLost;
     }
 
@@ -166,14 +251,31 @@ int AgentApp::run() {
       const SensorFrame& frame = frames.begin()->second;
       const int64_t k = frame.tick;
       auto clock_it = clocks.find(k);
-      if (clock_it == clocks.end() && !lockstep && !clocks.empty()) clock_it = std::prev(clocks.end());
+      // Realtime: the newest clock will do. Lockstep: the clock of tick k,
+      // or, if it has not come within peer_wait (lost or displaced), the
+      // newest one before it, so that a missing clock never stalls the run.
+      if (clock_it == clocks.end() && !clocks.empty() &&
+          (!lockstep || std::chrono::duration<double>(steady::now() - frame_arrived).count() >= p.runtime.peer_wait)) {
+        if (!lockstep) {
+          clock_it = std::prev(clocks.end());
+        } else {
+          clock_it = clocks.upper_bound(k);
+          clock_it = clock_it == clocks.begin() ? clocks.end() : std::prev(clock_it);
+        }
+        if (lockstep && clock_it != clocks.end() && warned_clock.insert(k).second && warned_clock.size() <= 3)
+          spdlog::warn("tick {}: no clock for this tick within {:.1f} s; using the one of tick {}", k,
+                       p.runtime.peer_wait, clock_it->first);
+      }
       if (clock_it != clocks.end()) {
         const std::vector<int>& live = clock_it->second;
         // Lockstep: wait for every live peer's tick k-1 messages, at most peer_wait.
         bool complete = true;
         if (lockstep && k > 0) {
+          // Peers live at k-1 too: one that rejoined at k sent nothing for k-1.
+          const auto prev = clocks.find(k - 1);
           for (int id : live) {
             if (id == opt_.id || is_target_id(id)) continue;
+            if (prev != clocks.end() && !std::binary_search(prev->second.begin(), prev->second.end(), id)) continue;
             if (!perceptions[id].at(k - 1) || !claims[id].at(k - 1) || (auction && !bids[id].at(k - 1)))
               complete = false;
           }
@@ -187,7 +289,10 @@ int AgentApp::run() {
             if (id == opt_.id || is_target_id(id)) continue;
             const Perception* pe = perceptions[id].latest_at_or_before(k - 1);
             const Claim* cl = claims[id].latest_at_or_before(k - 1);
-            if ((!pe || pe->tick != k - 1) && k > 0 && lockstep && warned_late.insert(id).second)
+            const auto prev = clocks.find(k - 1);
+            const bool was_live = prev == clocks.end() ||
+                                  std::binary_search(prev->second.begin(), prev->second.end(), id);
+            if ((!pe || pe->tick != k - 1) && k > 0 && lockstep && was_live && warned_late.insert(id).second)
               spdlog::warn("tick {}: uav {}'s perception of tick {} did not arrive within {:.1f} s; "
                            "using its latest (warned once per peer)",
                            k, id, k - 1, p.runtime.peer_wait);
@@ -231,6 +336,7 @@ int AgentApp::run() {
     node.wait(std::chrono::milliseconds(frames.empty() ? 100 : 5));
   }
 
+  if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
   if (out_of_range_ticks > 0)
     spdlog::info("{} ticks with peers beyond comm_range {:.0f} m (not heard)", out_of_range_ticks,
                  p.uav.comm_range);

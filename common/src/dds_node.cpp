@@ -1,6 +1,8 @@
 #include "roundup/common/dds_node.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
@@ -10,6 +12,9 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include <spdlog/spdlog.h>
 
@@ -122,15 +127,29 @@ TopicQos topic_qos(TopicKind k) {
     case TopicKind::Sensor:
     case TopicKind::Command:
       q.periodic = true;
+      // Readers keep 8 per UAV: a reader's history is per instance, not per
+      // writer, so a misbehaving participant writing the same uav_id would
+      // otherwise push the genuine sample out before the edge check sees
+      // it (docs/design-notes.md "Bad samples").
+      q.reader_depth = 8;
       break;
     case TopicKind::Perception:
     case TopicKind::Claim:
+      // Writers keep the last sample per UAV as designed. Readers keep
+      // more: in lockstep a peer may publish tick k+1 before this reader has
+      // taken tick k, and the decision of tick k+1 needs exactly tick k;
+      // and forged samples of the same uav_id must not push it out.
+      q.reader_depth = 16;
+      q.periodic = true;
+      break;
     case TopicKind::Bid:
-      // Writers keep the last sample per UAV as designed. Readers keep 4:
-      // in lockstep a peer may publish tick k+1 before this reader has taken
-      // tick k, and the decision of tick k+1 needs exactly tick k.
+      // As main has it (the auction's rounds rely on it; not yet hardened
+      // against forged bids, see docs/design-notes.md "Bad samples").
       q.reader_depth = 4;
       q.periodic = true;
+      break;
+    case TopicKind::Clock:
+      q.reader_depth = 8;  // one instance: forged clocks must not push the world's out
       break;
     default: break;
   }
@@ -225,6 +244,31 @@ UavIdFilterFactory& uav_id_filter_factory() {
 
 }  // namespace
 
+namespace {
+
+// The builtin transports (shared memory + UDPv4), with a larger shared-
+// memory segment. A killed peer's port never releases the buffers queued to
+// it (up to its 512-message queue); with the default 512 KB segment those
+// fill a sender's whole segment within ~0.1 s of lockstep traffic and every
+// process writing to the dead peer stalls until Fast DDS drops the port
+// (docs/design-notes.md "Failures and recovery"). Pages are touched only as
+// used. ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4
+// only. Only when the QoS still has the builtin transports: transports set
+// otherwise (an XML profile, say) are left alone.
+void apply_transports(fdds::DomainParticipantQos& pqos, const NodeOptions& opt) {
+  if (!pqos.transport().use_builtin_transports || !pqos.transport().user_transports.empty()) return;
+  pqos.transport().use_builtin_transports = false;
+  const char* transport = std::getenv("ROUNDUP_DDS_TRANSPORT");
+  if (!transport || std::string(transport) != "udp") {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(opt.shm_segment_bytes);
+    pqos.transport().user_transports.push_back(shm);
+  }
+  pqos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+}
+
+}  // namespace
+
 
 TopicInfo topic_info(TopicKind k) {
   const TopicQos q = topic_qos(k);
@@ -268,6 +312,7 @@ fdds::DomainParticipantQos participant_qos(const NodeOptions& opt) {
   disc.leaseDuration_announcementperiod = to_duration(opt.lease_s / 3.0);
   disc.initial_announcements.count = 10;
   disc.initial_announcements.period = to_duration(0.05);
+  apply_transports(pqos, opt);
   return pqos;
 }
 
@@ -406,9 +451,51 @@ void Node::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscove
         break;
       default: return;
     }
+    // Who owns a name (check_source): participants in discovery order. A
+    // dropped one (lease expired) is kept, marked: it may only have stalled
+    // and its data may keep coming; a removed one (clean exit) is forgotten.
+    const Prefix prefix = info.info.m_guid.guidPrefix;
+    auto& same = by_name_[ev.name];
+    if (ev.kind == PeerEvent::Discovered) {
+      if (!name_of_.count(prefix)) same.push_back(prefix);
+      name_of_[prefix] = ev.name;
+      dropped_.erase(prefix);
+    } else if (ev.kind == PeerEvent::Dropped) {
+      dropped_.insert(prefix);
+    } else {
+      name_of_.erase(prefix);
+      dropped_.erase(prefix);
+      same.erase(std::remove(same.begin(), same.end(), prefix), same.end());
+    }
     peer_events_.push_back(ev);
   }
   wake();
+}
+
+SourceCheck Node::check_source(const fdds::InstanceHandle_t& publication, const std::string& expected) const {
+  const Prefix prefix = eprosima::fastrtps::rtps::iHandle2GUID(publication).guidPrefix;
+  if (prefix == participant_->guid().guidPrefix) return expected == opt_.name ? SourceCheck::Ok : SourceCheck::Foreign;
+  std::lock_guard<std::mutex> lk(peers_mu_);
+  const auto it = name_of_.find(prefix);
+  if (it == name_of_.end() || it->second != expected) return SourceCheck::Foreign;
+  // The owner: the first live participant with the name; if every one was
+  // dropped, the newest (a stalled one whose data still comes).
+  const auto same = by_name_.find(expected);
+  if (same == by_name_.end() || same->second.empty()) return SourceCheck::Foreign;
+  const auto live = std::find_if(same->second.begin(), same->second.end(),
+                                 [&](const Prefix& q) { return !dropped_.count(q); });
+  const Prefix owner = live != same->second.end() ? *live : same->second.back();
+  return owner == prefix ? SourceCheck::Ok : SourceCheck::Duplicate;
+}
+
+std::string Node::source_name(const fdds::InstanceHandle_t& publication) const {
+  const Prefix prefix = eprosima::fastrtps::rtps::iHandle2GUID(publication).guidPrefix;
+  if (prefix == participant_->guid().guidPrefix) return opt_.name;
+  std::lock_guard<std::mutex> lk(peers_mu_);
+  const auto it = name_of_.find(prefix);
+  std::ostringstream s;
+  s << (it == name_of_.end() ? std::string("?") : it->second) << " [" << prefix << "]";
+  return s.str();
 }
 
 int matched(fdds::DataWriter* w) {

@@ -3,9 +3,12 @@
 // cleanly at the end or on Ctrl-C, and reports the outcome.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "faults.hpp"
 
 namespace roundup::launch {
 
@@ -29,6 +32,16 @@ struct LaunchOptions {
   bool quiet = false;                   ///< no progress line
   double startup_timeout = 30.0;
   std::string bin_dir;                  ///< where the roundup-* binaries are ("" = next to this one)
+  std::vector<Fault> faults;            ///< --kill / --term / --restart
+  int chaos = 0;                        ///< --chaos N: random mission-agent kills
+  uint64_t chaos_seed = 1;              ///< --chaos-seed S
+  double chaos_from = -1, chaos_to = -1;///< --chaos-window FROM:TO (s; < 0: default)
+  /// After the world is gone: how long the agents and targets have to notice
+  /// (participant lease) and exit by themselves (their --world-lost-exit)
+  /// before the launcher stops them.
+  double world_lost_wait = 10.0;
+  std::string transport = "shm";       ///< shm (shared memory + UDP, Fast DDS's default) | udp
+  bool plan_only = false;               ///< --plan: print the checked fault plan, spawn nothing
   /// IP:PORT of a Fast DDS discovery server the launcher starts itself
   /// (fast-discovery-server -i 0) and makes every process a client of
   /// (ROS_DISCOVERY_SERVER); "" = the discovery of the profile (multicast).
@@ -43,7 +56,9 @@ int launch(const LaunchOptions& opt);
 
 /// Remove the Fast DDS shared-memory files of `domain` that no live
 /// process holds (left by killed processes); returns how many were removed.
-int clean_shm(int domain);
+/// `segments`: also run `fastdds shm clean` for the unlocked data segments
+/// (a few hundred ms; the port files alone are removed at once).
+int clean_shm(int domain, bool segments = true);
 
 /// Ask a running launch() to stop its children (signal-safe: sets a flag).
 void request_stop();

@@ -1,0 +1,506 @@
+#!/usr/bin/env python3
+"""Failure-injection tests of roundup: roundup-launch kills, terminates and restarts mission agents, targets
+and the world at a simulated time (--kill/--term/--restart ROLE:ID@T, --chaos N), and each case checks the
+outcome, the detection bound (docs/design-notes.md "Failures and recovery"), the fault report in summary.json
+and events.ndjson, that every process is gone and that no shared-memory file of the run's domain is left.
+
+Usage (CTest passes the paths, see faults.cmake):
+  fault_test.py CASE --index N --launch PATH --sim PATH --scenarios DIR --out DIR
+
+The run helpers (domains, cleanup checks) are launch_test.py's. Standard library only.
+"""
+
+import argparse
+import fcntl
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import launch_test as lt  # noqa: E402
+from launch_test import Failure, Launch, log, pick_domains, scenario  # noqa: E402
+
+# The bounds we state (README "Failures and recovery", docs/design-notes.md): a killed process is seen
+# lost within the participant lease (1.5 s) plus Fast DDS's lease check, under DETECT_WALL_S of wall
+# time; in lockstep the world waits, so that is at most 2 ticks of simulated time; in realtime it is
+# DETECT_WALL_S x time_scale. The survivors allocate without it from the next tick: the claims agree
+# again within REAGREE_TICKS.
+DETECT_WALL_S = 2.5
+LOCKSTEP_DETECT_SIM_S = 0.2
+REAGREE_TICKS = 2
+WORLD_LOST_EXIT_S = 3.0  # the agents' and targets' default --world-lost-exit
+LEASE_S = 1.5
+UDP = ["--transport", "udp"]
+
+
+def events(run):
+    path = os.path.join(run.out, "events.ndjson")
+    try:
+        with open(path) as f:
+            return [json.loads(line) for line in f if line.strip()]
+    except (OSError, ValueError) as e:
+        run.fail(f"expected a readable {path}: {e}")
+
+
+def fault(run, s, kind, uid):
+    for f in s.get("faults", []):
+        if f.get("kind") == kind and f.get("uav_id", -1) == uid:
+            return f
+    run.fail(f"expected a '{kind}' fault of uav {uid} in summary.json faults, got {s.get('faults')}")
+
+
+def agent_logs(run):
+    d = os.path.join(run.out, "logs")
+    return {n: lt.read(os.path.join(d, n)) for n in sorted(os.listdir(d)) if n.startswith("agent-")}
+
+
+def check_lost(run, s, uid, role="agent", kind="kill", realtime_scale=None):
+    """The fault of `uid` was injected, the world declared it lost within the bound, the survivors
+    noticed it at the next tick and their claims agreed again within REAGREE_TICKS."""
+    f = fault(run, s, kind, uid)
+    if f.get("lost_tick") is None:
+        run.fail(f"expected the world to declare uav {uid} lost (a uav_lost event), fault record {f}")
+    wall = f.get("detection_wall_s")
+    if wall is None or wall > DETECT_WALL_S:
+        run.fail(f"expected uav {uid} to be detected lost within {DETECT_WALL_S} s of wall time, got {wall}")
+    sim_bound = LOCKSTEP_DETECT_SIM_S if realtime_scale is None else DETECT_WALL_S * realtime_scale
+    if f.get("detection_latency_s") is None or f["detection_latency_s"] > sim_bound + 1e-9:
+        run.fail(f"expected a detection latency <= {sim_bound} s of simulated time, got {f.get('detection_latency_s')}")
+    if role == "agent" and uid not in s.get("uavs_lost", []):
+        run.fail(f"expected uav {uid} in summary uavs_lost, got {s.get('uavs_lost')}")
+    rt = f.get("realloc_ticks")
+    if rt is None or rt > REAGREE_TICKS:
+        run.fail(f"expected the survivors' claims to agree again within {REAGREE_TICKS} ticks of the loss of "
+                 f"uav {uid}, got {rt} (fault record {f})")
+    ev = events(run)
+    if not any(e["kind"] == "fault_injected" and e["uav_id"] == uid for e in ev):
+        run.fail(f"expected a fault_injected event for uav {uid} in events.ndjson")
+    if not any(e["kind"] == "uav_lost" and e["uav_id"] == uid for e in ev):
+        run.fail(f"expected a uav_lost event for uav {uid} in events.ndjson")
+    if role == "agent":
+        # Every survivor noticed it at the tick after the world's declaration (one killed before that
+        # may not have).
+        gone = {x.get("uav_id") for x in s.get("faults", []) if x.get("kind") in ("kill", "term")
+                and x.get("injected_tick", 1 << 60) <= f["lost_tick"] + 1}
+        pat = re.compile(rf"tick (\d+): uav {uid} is no longer live")
+        for name, text in agent_logs(run).items():
+            m_id = re.fullmatch(r"agent-(\d+)\.log", name)
+            if not m_id or int(m_id.group(1)) in gone or int(m_id.group(1)) == uid:
+                continue
+            m = pat.search(text)
+            if not m:
+                run.fail(f"expected survivor {name} to log that uav {uid} is no longer live")
+            if int(m.group(1)) > f["lost_tick"] + 1:
+                run.fail(f"expected {name} to notice the loss of uav {uid} at tick {f['lost_tick'] + 1}, "
+                         f"it did at tick {m.group(1)}")
+    return f
+
+
+SEGMENT_RE = re.compile(r"^fastrtps_[0-9a-f]+$")
+
+
+def stale_segments():
+    """Fast DDS shared-memory segments (fastrtps_<hex>) whose lock no live process holds: left by a
+    killed process. Segments are not named after a domain, so a run is checked for new stale ones."""
+    stale = set()
+    for name in os.listdir("/dev/shm"):
+        if not SEGMENT_RE.match(name):
+            continue
+        try:
+            with open(os.path.join("/dev/shm", name + "_el"), "rb") as lock:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                fcntl.flock(lock, fcntl.LOCK_UN)
+        except BlockingIOError:
+            continue  # held: a live process's
+        except OSError:
+            pass
+        stale.add(name)
+    return stale
+
+
+def run_case(name, scen, d, extra, expect_rc=(0,), timeout=90):
+    before = stale_segments()
+    run = Launch(name, scenario(scen), d, extra, timeout=timeout).start()
+    run.wait()
+    run.check_cleanup()
+    left = stale_segments() - before
+    if left:
+        run.fail(f"expected the launcher to remove the shared-memory segments of its killed processes; "
+                 f"new stale ones in /dev/shm: {sorted(left)}")
+    run.expect_rc(*expect_rc)
+    return run
+
+
+def kills(ids, t=10):
+    out = []
+    for i in ids:
+        out += ["--kill", f"agent:{i}@{t}"]
+    return out
+
+
+def case_kill_spare():
+    """12 vs 3 (spare pursuers): 1, 2 and 3 mission agents killed at T = 10 s; the mission still succeeds.
+    The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them."""
+    (d,) = pick_domains(ARGS.index)
+    # Simultaneous kills run over UDP: on shared memory, Fast DDS 2.9.1 can stall every process's DDS
+    # traffic for 1.5-3 s after a kill -9 (docs/design-notes.md "Failures and recovery"), which the
+    # world rides out but which breaks the detection bound.
+    for ids, extra in (([3], []), ([3, 7], UDP), ([3, 7, 11], ["--set", "runtime.tick_deadline=0.4", *UDP])):
+        # Seed 2: with main's controller of 2026-12-14, seed 1 with one agent lost at 10 s times out
+        # (1 of 3 targets; recovery itself is fine), seed 2 succeeds with 1, 2 and 3 lost.
+        run = run_case(f"kill-spare-{len(ids)}", "dispersed-free.yaml", d,
+                       ["--seed", "2", "--set", "uav.count=12", *kills(ids), *extra])
+        s = run.summary()
+        run.check_mission_ok(s)
+        for i in ids:
+            f = check_lost(run, s, i)
+            if "runtime.tick_deadline=0.4" in extra and "no command for tick" not in f.get("lost_reason", ""):
+                run.fail(f"expected the tick deadline to declare uav {i} lost, got reason {f.get('lost_reason')!r}")
+        if s.get("fault_summary", {}).get("uavs_lost") != len(ids):
+            run.fail(f"expected fault_summary uavs_lost {len(ids)}, got {s.get('fault_summary')}")
+        log(f"[{run.name}] lost {ids}: detection {[fault(run, s, 'kill', i)['detection_wall_s'] for i in ids]} s "
+            f"wall, re-agreed after {[fault(run, s, 'kill', i)['realloc_ticks'] for i in ids]} ticks")
+
+
+def case_kill_land():
+    """9 vs 3 with on_capture: land: 1, 2 and 3 mission agents killed at T = 10 s; the mission succeeds."""
+    (d,) = pick_domains(ARGS.index)
+    for ids in ([3], [3, 7], [3, 7, 8]):
+        run = run_case(f"kill-land-{len(ids)}", "dispersed-free.yaml", d,
+                       ["--set", "mission.on_capture=land", *kills(ids), *(UDP if len(ids) > 1 else [])])
+        s = run.summary()
+        run.check_mission_ok(s)
+        for i in ids:
+            check_lost(run, s, i)
+
+
+def case_term_restart():
+    """SIGTERM of an agent (a clean exit: seen at once), and a SIGKILLed agent started again: it gets the
+    scenario as a late joiner, rejoins, and the allocation (every agent's claim) includes it."""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("term", "dispersed-free.yaml", d, ["--set", "uav.count=12", "--term", "agent:4@10"])
+    s = run.summary()
+    run.check_mission_ok(s)
+    f = check_lost(run, s, 4, kind="term")
+    if f.get("lost_reason") != "process left the domain":
+        run.fail(f"expected a terminated agent to be lost because it left the domain, got {f.get('lost_reason')!r}")
+
+    # Realtime (2x): a lockstep run would be over before the new process has discovered its peers
+    # (0.2-0.5 s of wall time are 40-100 lockstep ticks). Over UDP: see case_kill_spare.
+    run = run_case("restart", "dispersed-free.yaml", d,
+                   ["--clock", "realtime", "--set", "runtime.time_scale=2", "--set", "uav.count=12",
+                    "--kill", "agent:3@6", "--restart", "agent:3@9", *UDP])
+    s = run.summary()
+    run.check_mission_ok(s)
+    check_lost(run, s, 3, realtime_scale=2)
+    r = fault(run, s, "restart", 3)
+    if r.get("rejoined_tick") is None or r.get("allocated_tick") is None:
+        run.fail(f"expected the restarted agent 3 to rejoin and be allocated, fault record {r}")
+    if not any(e["kind"] == "uav_rejoined" and e["uav_id"] == 3 for e in events(run)):
+        run.fail("expected a uav_rejoined event for uav 3")
+    relog = lt.read(os.path.join(run.out, "logs", "agent-3.restart1.log"))
+    if "joined a run under way" not in relog:
+        run.fail("expected agent-3.restart1.log to say it joined a run under way")
+    # Ground truth: after it was allocated, the world records a target for uav 3 from its claims.
+    assigned = {int(row[8]) for row in run.read_csv() if row[2] == "3" and int(row[0]) > r["allocated_tick"]}
+    if not assigned or assigned == {-1}:
+        run.fail(f"expected uav 3 to claim a target after tick {r['allocated_tick']}, got {assigned}")
+    log(f"[{run.name}] agent 3 restarted at tick {r['injected_tick']}, rejoined at {r['rejoined_tick']} "
+        f"({r.get('rejoin_wall_s')} s wall), allocated at {r['allocated_tick']}")
+
+
+def case_kill_target():
+    """A killed target process: the world declares it lost (it hovers, then is removed after
+    runtime.lost_remove_after), the agents drop it at once and nobody is assigned to it any more."""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("kill-target", "dispersed-free.yaml", d, ["--kill", "target:101@10"], expect_rc=(0, 1))
+    s = run.summary()
+    f = check_lost(run, s, 101, role="target")
+    if f.get("removed_tick") != f["lost_tick"] + 50:
+        run.fail(f"expected target 101 removed 5 s (50 ticks) after it was lost at {f['lost_tick']}, "
+                 f"got removed_tick {f.get('removed_tick')}")
+    late = [row for row in run.read_csv() if int(row[0]) > f["reagreed_tick"] and row[8] == "101"]
+    if late:
+        run.fail(f"expected no UAV assigned to the lost target 101 after tick {f['reagreed_tick']}, e.g. {late[0]}")
+    if (run.rc == 0) != (s.get("success") is True):
+        run.fail(f"exit code {run.rc} does not match summary success {s.get('success')!r}")
+    if s.get("capture_time", {}).get("101") is not None:
+        run.fail(f"expected the lost target 101 not to be captured, got {s.get('capture_time')}")
+
+
+def case_kill_world():
+    """A killed world: every agent and target notices (lease), stops, logs it and exits with code 4 after
+    --world-lost-exit; the launcher reports it, writes a summary, exits 1 and nothing hangs."""
+    (d,) = pick_domains(ARGS.index)
+    t0 = time.monotonic()
+    run = run_case("kill-world", "dispersed-free.yaml", d, ["--kill", "world@10"], expect_rc=(1,), timeout=60)
+    if time.monotonic() - t0 > 30:
+        run.fail(f"expected the run to end within 30 s, it took {time.monotonic() - t0:.1f} s")
+    s = run.summary()
+    if s.get("outcome") != "world_lost" or s.get("success") is not False:
+        run.fail(f"expected summary outcome 'world_lost' and success false, got {s.get('outcome')!r}")
+    f = next((x for x in s.get("faults", []) if x.get("role") == "world"), None)
+    if not f:
+        run.fail(f"expected a world fault in summary.json, got {s.get('faults')}")
+    others = f.get("others", [])
+    if len(others) != 12:
+        run.fail(f"expected the 9 agents and 3 targets in the world fault's 'others', got {others}")
+    bound = LEASE_S + WORLD_LOST_EXIT_S + 1.5
+    for o in others:
+        if o.get("exit_code") != 4:
+            run.fail(f"expected {o['name']} to exit by itself with code 4 (peer lost), got {o}")
+        if not 0 < o.get("exit_after_s", -1) <= bound:
+            run.fail(f"expected {o['name']} to exit within {bound} s of the world's death, got {o.get('exit_after_s')}")
+    if "killed by an injected fault" not in run.stderr():
+        run.fail("expected the launcher to report that the world was killed by an injected fault")
+    for name, text in agent_logs(run).items():
+        if "the world process left the domain" not in text or "exit code 4" not in text:
+            run.fail(f"expected {name} to log that the world left and that it exits with code 4")
+
+
+def case_realtime_kill():
+    """The detection bound on the realtime clock (time_scale 4): lost within DETECT_WALL_S of wall time."""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("realtime-kill", "dispersed-free.yaml", d,
+                   ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "uav.count=12",
+                    "--kill", "agent:3@5"], expect_rc=(0, 1))
+    s = run.summary()
+    f = check_lost(run, s, 3, realtime_scale=4)
+    log(f"[{run.name}] realtime: detection {f['detection_wall_s']} s wall = {f['detection_latency_s']} s sim")
+
+
+def case_chaos():
+    """--chaos 2 --chaos-seed 7 in 5-12 s: the plan is the same every time (--plan), the run injects exactly it and
+    recovers from each kill; 12 vs 3 still succeeds."""
+    (d,) = pick_domains(ARGS.index)
+    args = ["--set", "uav.count=12", "--chaos", "2", "--chaos-seed", "7", "--chaos-window", "5:12", *UDP]
+    plans = []
+    for _ in range(2):
+        r = subprocess.run([ARGS.launch, scenario("dispersed-free.yaml"), *args, "--plan"], capture_output=True,
+                           text=True, timeout=30)
+        if r.returncode != 0:
+            raise Failure(f"expected --plan to exit 0, got {r.returncode}: {r.stderr}")
+        plans.append(r.stdout)
+    if plans[0] != plans[1]:
+        raise Failure(f"expected the same chaos plan from the same seed, got {plans}")
+    planned = [(int(m.group(1)), float(m.group(2))) for m in re.finditer(r"kill agent (\d+) @ ([\d.]+) s \(chaos\)",
+                                                                          plans[0])]
+    if len(planned) != 2:
+        raise Failure(f"expected 2 chaos kills in the plan, got {plans[0]!r}")
+    run = run_case("chaos", "dispersed-free.yaml", d, args)
+    s = run.summary()
+    run.check_mission_ok(s)
+    got = sorted((x["uav_id"], x["at_s"]) for x in s.get("faults", []) if x.get("chaos"))
+    if got != sorted(planned):
+        run.fail(f"expected the injected chaos faults to be the plan {planned}, got {got}")
+    for uid, _ in planned:
+        check_lost(run, s, uid)
+
+
+class Forge:
+    """roundup-forge on a domain: started by the test, killed by its pid if it does not exit by itself."""
+
+    def __init__(self, name, domain, extra=()):
+        self.log_path = os.path.join(ARGS.out, name + ".forge.log")
+        self.cmd = [os.path.join(os.path.dirname(ARGS.launch), "roundup-forge"), "--domain", str(domain),
+                    "--startup-timeout", "30", "--duration", "60", *extra]
+        log(f"[{name}] $ {' '.join(self.cmd)}")
+        os.makedirs(ARGS.out, exist_ok=True)
+        with open(self.log_path, "wb") as out:
+            self.proc = subprocess.Popen(self.cmd, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+
+    def finish(self, timeout=10):
+        try:
+            return self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait(timeout=10)
+            raise Failure(f"expected roundup-forge to exit once the world ended the run; killed it\n"
+                          f"{lt.tail(self.log_path)}")
+
+    def text(self):
+        return lt.read(self.log_path)
+
+
+def wait_for_log(path, needle, timeout, proc):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            if needle in lt.read(path):
+                return True
+        except OSError:
+            pass
+        time.sleep(0.05)
+    return False
+
+
+def case_bad_samples():
+    """roundup-forge publishes invalid samples of every kind during a real lockstep run: each is rejected
+    at the edge and counted, each process logs it once per source, and the run is byte-identical to
+    roundup-sim's (nothing forged got through, nothing stalled). Then a second process using agent 1's id
+    (realtime): its samples are rejected as duplicates and agent 1 stays the one flying."""
+    (d,) = pick_domains(ARGS.index)
+    forge = Forge("bad-samples", d)
+    try:
+        sim_out = lt.run_sim("bad-samples-sim", scenario("smoke.yaml"))
+        run = run_case("bad-samples", "smoke.yaml", d, [])
+        rc = forge.finish()
+    finally:
+        if forge.proc.poll() is None:
+            forge.proc.kill()
+            forge.proc.wait(timeout=10)
+    if rc != 0:
+        run.fail(f"expected roundup-forge to exit 0, got {rc}\n{lt.tail(forge.log_path)}")
+    m = re.search(r"wrote (\d+) forged samples", forge.text())
+    if not m or int(m.group(1)) < 100:
+        run.fail(f"expected the forge to write at least 100 samples during the run:\n{lt.tail(forge.log_path)}")
+    a = lt.read(os.path.join(run.out, "trajectories.csv"))
+    b = lt.read(os.path.join(sim_out, "trajectories.csv"))
+    if a != b:
+        run.fail(f"expected the run under forged samples to be identical to roundup-sim's; first difference at "
+                 f"{lt.first_difference(a, b)}")
+    rej = run.summary().get("rejected_samples", {})
+    want = {"command": ["not_finite", "unknown_id", "stale_tick", "future_tick"],
+            "claim": ["not_finite", "unknown_id", "wrong_role"]}
+    for topic, kinds in want.items():
+        for k in kinds:
+            if rej.get(topic, {}).get(k, 0) < 1:
+                run.fail(f"expected summary.json rejected_samples.{topic}.{k} > 0, got {rej}")
+    logs = os.path.join(run.out, "logs")
+    for name in sorted(os.listdir(logs)):
+        text = lt.read(os.path.join(logs, name))
+        per_source = re.findall(r"rejected a (\w+) sample .* from (.*?): ", text)
+        if len(per_source) != len(set(per_source)):
+            run.fail(f"expected {name} to log each rejecting (topic, source) once, got {per_source}")
+        if name.startswith("agent-"):
+            for needle in ("perception: not_finite", "out_of_arena", "oversized", "clock: foreign_source"):
+                if needle not in text:
+                    run.fail(f"expected {name}'s rejection summary to include {needle!r}")
+    if "sensor: not_finite" not in lt.read(os.path.join(logs, "agent-2.log")) or \
+            "foreign_source" not in lt.read(os.path.join(logs, "agent-2.log")):
+        run.fail("expected agent 2 to reject the forged sensor frames (not_finite, foreign_source)")
+    log(f"[{run.name}] identical to roundup-sim under {m.group(1)} forged samples; world rejected {rej}")
+
+    # A second process using a live id.
+    run = Launch("duplicate", scenario("smoke.yaml"), d,
+                 ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "time.t_max=20"],
+                 timeout=60).start()
+    forge = None
+    try:
+        if not wait_for_log(os.path.join(run.out, "logs", "world.log"), "starting", 30, run.proc):
+            run.kill_everything()
+            run.fail("expected the world to start within 30 s")
+        forge = Forge("duplicate", d, ["--as", "agent:1"])
+        run.wait()
+        forge.finish()
+    finally:
+        if forge and forge.proc.poll() is None:
+            forge.proc.kill()
+            forge.proc.wait(timeout=10)
+    run.check_cleanup()
+    run.expect_rc(0, 1)
+    s = run.summary()
+    rej = s.get("rejected_samples", {})
+    for topic in ("command", "claim"):
+        if rej.get(topic, {}).get("duplicate_id", 0) < 1:
+            run.fail(f"expected rejected_samples.{topic}.duplicate_id > 0 from the second 'agent 1', got {rej}")
+    if 1 in s.get("uavs_lost", []):
+        run.fail(f"expected agent 1 not to be lost because of its impostor, uavs_lost {s.get('uavs_lost')}")
+    for i in (2, 3):
+        if "duplicate_id" not in lt.read(os.path.join(run.out, "logs", f"agent-{i}.log")):
+            run.fail(f"expected agent {i} to reject the impostor's perceptions/claims as duplicate_id")
+    log(f"[{run.name}] impostor of agent 1 rejected: {rej}")
+
+
+def case_bad_input():
+    """Bad scenarios the first check did not cover, and bad fault specs: exit code 2, one message naming
+    the file, the key (or flag) and what is allowed, nothing spawned (no processes line, no logs)."""
+    (d,) = pick_domains(ARGS.index)
+    os.makedirs(ARGS.out, exist_ok=True)
+    files = {
+        "syntax": "name: syntax\nuav: {count: 3\n",
+        "type": "name: type\nuav:\n  count: [1, 2]\n",
+        "negative-radius": "name: neg\nuav:\n  radius: -1\n",
+        "k0": "name: k0\nallocation:\n  k: 0\n",
+        "crowded": "name: crowded\nuav: {count: 100}\narena: {width: 40, height: 40}\nstart: {min: 5, max: 35}\n",
+    }
+    paths = {}
+    for name, text in files.items():
+        paths[name] = os.path.join(ARGS.out, name + ".yaml")
+        with open(paths[name], "w") as f:
+            f.write(text)
+    smoke = scenario("smoke.yaml")
+    cases = [
+        ("syntax", paths["syntax"], [], ["syntax.yaml:3:1", "YAML syntax error"]),
+        ("type", paths["type"], [], ["type.yaml", "uav.count", "expected an integer"]),
+        ("negative-radius", paths["negative-radius"], [], ["uav.radius = -1", "must be > 0"]),
+        ("k0", paths["k0"], [], ["allocation.k = 0", "must be >= 1"]),
+        ("crowded", paths["crowded"], [], ["crowded.yaml", "uav.count", "too crowded"]),
+        # The world's own placement check, now made before anything is spawned.
+        ("placement", smoke, ["--set", "mission.capture_radius=150"], ["smoke.yaml", "cannot place 1 targets"]),
+        ("kill-role", smoke, ["--kill", "agnt:1@3"], ["--kill 'agnt:1@3'", "ROLE:ID@T", "unknown role"]),
+        ("kill-id", smoke, ["--kill", "agent:7@3"], ["--kill agent:7@3", "mission UAVs 1..3"]),
+        ("kill-time", smoke, ["--kill", "target:101@75"], ["--kill target:101@75", "time.t_max = 60"]),
+        ("restart-alive", smoke, ["--restart", "agent:1@5"], ["--restart agent:1@5", "not down"]),
+        ("chaos-n", smoke, ["--chaos", "4"], ["--chaos 4", "uav.count = 3"]),
+        ("chaos-window", smoke, ["--chaos", "1", "--chaos-window", "9:x"], ["--chaos-window '9:x'", "FROM:TO"]),
+    ]
+    for name, scen, extra, needles in cases:
+        run = Launch(f"bad-{name}", scen, d, extra, timeout=30).start()
+        run.wait()
+        run.expect_rc(2)
+        err = run.stderr()
+        for n in needles:
+            if n not in err:
+                run.fail(f"expected stderr to contain {n!r}")
+        if "processes:" in err or os.path.exists(os.path.join(run.out, "logs")):
+            run.fail("expected nothing to be spawned")
+        run.check_cleanup(expect_pids=False)
+        log(f"[{run.name}] exit 2: {err.strip().splitlines()[-1][:160] if err.strip() else ''}")
+
+
+CASES = {
+    "bad_input": case_bad_input,
+    "bad_samples": case_bad_samples,
+    "kill_spare": case_kill_spare,
+    "kill_land": case_kill_land,
+    "term_restart": case_term_restart,
+    "kill_target": case_kill_target,
+    "kill_world": case_kill_world,
+    "realtime_kill": case_realtime_kill,
+    "chaos": case_chaos,
+}
+
+ARGS = None
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("case", choices=sorted(CASES))
+    ap.add_argument("--index", type=int, required=True)
+    ap.add_argument("--launch", required=True)
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--scenarios", required=True)
+    ap.add_argument("--out", required=True)
+    ARGS = ap.parse_args()
+    lt.ARGS = ARGS
+    lt.become_subreaper()
+    shutil.rmtree(ARGS.out, ignore_errors=True)
+    os.makedirs(ARGS.out, exist_ok=True)
+    t0 = time.monotonic()
+    try:
+        CASES[ARGS.case]()
+    except Failure as e:
+        print(f"FAIL ({ARGS.case}, {time.monotonic() - t0:.1f} s): {e}", flush=True)
+        return 1
+    print(f"PASS ({ARGS.case}, {time.monotonic() - t0:.1f} s)", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

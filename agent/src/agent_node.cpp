@@ -141,7 +141,9 @@ int AgentApp::run() {
   RejectLog rejects;
   std::vector<dds::fdds::InstanceHandle_t> from;
   const std::string world_name = dds::participant_name("world");
-  std::optional<steady::time_point> world_lost_at;
+  bool world_lost = false;             // the world left the domain ...
+  // ... at this time (a flag and a time: gcc 12 warns on optional<time_point>)
+  steady::time_point world_lost_at{};
   steady::time_point frame_arrived{};  // when the oldest pending frame arrived
   std::vector<double> compute_ms;
   std::vector<msg::Clock> clock_in;
@@ -222,13 +224,14 @@ int AgentApp::run() {
       if (ev.name == dds::participant_name("world") && ev.kind != dds::PeerEvent::Discovered) {
         spdlog::warn("the world process left the domain ({}); stopping commands",
                      ev.kind == dds::PeerEvent::Dropped ? "lease expired" : "it exited");
+        world_lost = true;
         world_lost_at = steady::now();
-      } else if (ev.name == dds::participant_name("world") && world_lost_at) {
+      } else if (ev.name == dds::participant_name("world") && world_lost) {
         // A world that stalled past its lease (a blocked transport) and came
         // back is not dead: go on (docs/design-notes.md "Failures").
         spdlog::warn("the world process is back after {:.1f} s; going on",
-                     std::chrono::duration<double>(steady::now() - *world_lost_at).count());
-        world_lost_at.reset();
+                     std::chrono::duration<double>(steady::now() - world_lost_at).count());
+        world_lost = false;
       } else if (ev.kind == dds::PeerEvent::Dropped) {
         spdlog::info("peer {} lost (lease expired)", ev.name);
       }
@@ -237,8 +240,8 @@ int AgentApp::run() {
       spdlog::info("the world ended the run");
       break;
     }
-    if (world_lost_at &&
-        std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
+    if (world_lost &&
+        std::chrono::duration<double>(steady::now() - world_lost_at).count() > opt_.world_lost_exit) {
       spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,
                     static_cast<int>(kExitPeerLost));
       return kExitPeerLost;

@@ -48,7 +48,9 @@ int TargetApp::run() {
 
   std::vector<msg::Clock> clock_in;
   std::vector<msg::SensorFrame> sensor_in;
-  std::optional<steady::time_point> world_lost_at;
+  bool world_lost = false;             // the world left the domain ...
+  // ... at this time (a flag and a time: gcc 12 warns on optional<time_point>)
+  steady::time_point world_lost_at{};
   // Validation at the edge (validate.hpp): only the world's clock and
   // well-formed frames of this target reach the escape behaviour.
   Edge edge = Edge::from(p, joined.info->roster);
@@ -91,15 +93,16 @@ int TargetApp::run() {
       if (ev.name != dds::participant_name("world")) continue;
       if (ev.kind != dds::PeerEvent::Discovered) {
         spdlog::warn("the world process left the domain; stopping commands");
+        world_lost = true;
         world_lost_at = steady::now();
-      } else if (world_lost_at) {  // it stalled past its lease and came back
+      } else if (world_lost) {  // it stalled past its lease and came back
         spdlog::warn("the world process is back after {:.1f} s; going on",
-                     std::chrono::duration<double>(steady::now() - *world_lost_at).count());
-        world_lost_at.reset();
+                     std::chrono::duration<double>(steady::now() - world_lost_at).count());
+        world_lost = false;
       }
     }
-    if (world_lost_at &&
-        std::chrono::duration<double>(steady::now() - *world_lost_at).count() > opt_.world_lost_exit) {
+    if (world_lost &&
+        std::chrono::duration<double>(steady::now() - world_lost_at).count() > opt_.world_lost_exit) {
       spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,
                     static_cast<int>(kExitPeerLost));
       return kExitPeerLost;

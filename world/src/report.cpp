@@ -540,6 +540,21 @@ std::string events_ndjson(const RunRecord& r) {
   return out;
 }
 
+namespace {
+
+/// The SVG prologue of a figure: the root element, a white page, the title.
+void open_figure(std::ostringstream& o, double width, double height, const std::string& title, int title_y) {
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << f1(width)
+    << "\" height=\"" << f1(height) << "\" viewBox=\"0 0 " << f1(width) << " " << f1(height)
+    << "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
+  o << "<text x=\"" << f1(width / 2) << "\" y=\"" << title_y
+    << "\" text-anchor=\"middle\" font-size=\"16\">" << xml_escape(title) << "</text>\n";
+}
+
+}  // namespace
+
 std::string trajectories_svg(const RunRecord& r) {
   const double W = r.params.arena.width;
   const double H = r.params.arena.height;
@@ -557,13 +572,7 @@ std::string trajectories_svg(const RunRecord& r) {
 
   const Paths paths = collect_paths(r);
   std::ostringstream o;
-  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << f1(width)
-    << "\" height=\"" << f1(height) << "\" viewBox=\"0 0 " << f1(width) << " " << f1(height)
-    << "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
-  o << "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
-  o << "<text x=\"" << f1(width / 2) << "\" y=\"28\" text-anchor=\"middle\" font-size=\"16\">"
-    << xml_escape(title_text(r)) << "</text>\n";
+  open_figure(o, width, height, title_text(r), 28);
   Frame a{left, top, scale, H};
   Frame b{left + pw + gap, top, scale, H};
   draw_panel(o, r, paths, a, false, "(a) roundup process");
@@ -630,13 +639,7 @@ std::string snapshots_svg(const RunRecord& r, const std::vector<double>& times) 
   std::ostringstream legend;
   const double height = legend_y + draw_legend(legend, r, 20, legend_y, width - 40) + 6;
   std::ostringstream o;
-  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << f1(width)
-    << "\" height=\"" << f1(height) << "\" viewBox=\"0 0 " << f1(width) << " " << f1(height)
-    << "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
-  o << "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
-  o << "<text x=\"" << f1(width / 2) << "\" y=\"26\" text-anchor=\"middle\" font-size=\"16\">"
-    << xml_escape(title_text(r)) << "</text>\n";
+  open_figure(o, width, height, title_text(r), 26);
   const double dt = r.params.time.dt;
   for (std::size_t k = 0; k < times.size(); ++k) {
     const auto tick = static_cast<int64_t>(std::llround(times[k] / dt));

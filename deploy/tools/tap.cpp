@@ -197,44 +197,42 @@ void Tap::on_participant_discovery(fdds::DomainParticipant*, ParticipantDiscover
   }
 }
 
-void Tap::on_subscriber_discovery(fdds::DomainParticipant*, ReaderDiscoveryInfo&& info) {
-  const auto& d = info.info;
-  const std::string guid = str(d.guid());
-  std::lock_guard<std::mutex> lk(mu_);
-  if (info.status == ReaderDiscoveryInfo::REMOVED_READER) {
-    endpoints_.erase(guid);
-    return;
-  }
+namespace {
+
+/// What --list shows of a discovered reader or writer (ReaderProxyData and
+/// WriterProxyData have the same accessors for it).
+template <class ProxyData>
+EndpointInfo endpoint_info(const ProxyData& d, bool writer) {
   EndpointInfo e;
-  e.guid = guid;
+  e.guid = str(d.guid());
   e.participant = str(d.guid().guidPrefix);
-  e.writer = false;
+  e.writer = writer;
   e.topic = d.topicName().to_string();
   e.type = d.typeName().to_string();
   e.reliable = d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
   e.transient_local = d.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
   e.deadline_s = seconds(d.m_qos.m_deadline.period);
-  endpoints_[guid] = e;
+  return e;
+}
+
+}  // namespace
+
+void Tap::on_subscriber_discovery(fdds::DomainParticipant*, ReaderDiscoveryInfo&& info) {
+  const std::string guid = str(info.info.guid());
+  std::lock_guard<std::mutex> lk(mu_);
+  if (info.status == ReaderDiscoveryInfo::REMOVED_READER)
+    endpoints_.erase(guid);
+  else
+    endpoints_[guid] = endpoint_info(info.info, false);
 }
 
 void Tap::on_publisher_discovery(fdds::DomainParticipant*, WriterDiscoveryInfo&& info) {
-  const auto& d = info.info;
-  const std::string guid = str(d.guid());
+  const std::string guid = str(info.info.guid());
   std::lock_guard<std::mutex> lk(mu_);
-  if (info.status == WriterDiscoveryInfo::REMOVED_WRITER) {
+  if (info.status == WriterDiscoveryInfo::REMOVED_WRITER)
     endpoints_.erase(guid);
-    return;
-  }
-  EndpointInfo e;
-  e.guid = guid;
-  e.participant = str(d.guid().guidPrefix);
-  e.writer = true;
-  e.topic = d.topicName().to_string();
-  e.type = d.typeName().to_string();
-  e.reliable = d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS;
-  e.transient_local = d.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS;
-  e.deadline_s = seconds(d.m_qos.m_deadline.period);
-  endpoints_[guid] = e;
+  else
+    endpoints_[guid] = endpoint_info(info.info, true);
 }
 
 }  // namespace roundup::tools

@@ -339,7 +339,11 @@ int AgentApp::run() {
     node.wait(std::chrono::milliseconds(frames.empty() ? 100 : 5));
   }
 
-  if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
+  if (rejects.total() > 0) {
+    spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
+    // For roundup-launch, which adds it to summary.json (rejected_samples_by_process).
+    spdlog::info("{}{}", kRejectedSamplesMarker, rejects.json());
+  }
   if (out_of_range_ticks > 0)
     spdlog::info("{} ticks with peers beyond comm_range {:.0f} m (not heard)", out_of_range_ticks,
                  p.uav.comm_range);

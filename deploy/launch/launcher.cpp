@@ -28,6 +28,7 @@
 #include "roundup/common/dds_node.hpp"
 #include "roundup/common/process.hpp"
 #include "roundup/common/scenario.hpp"
+#include "roundup/common/validate.hpp"
 #include "roundup/world/world.hpp"
 #include "fault_log.hpp"
 
@@ -603,6 +604,27 @@ int launch(const LaunchOptions& opt) {
       f >> summary;
     } catch (const std::exception& e) {
       std::cerr << "roundup-launch: cannot read " << summary_path.string() << ": " << e.what() << "\n";
+    }
+  }
+  // The agents' and targets' rejections (the world's are in summary.json
+  // already): from the last marker line of each log.
+  if (summary.is_object()) {
+    nlohmann::json by_process = nlohmann::json::object();
+    for (const auto& c : children) {
+      if (&c == &world) continue;
+      std::ifstream log(c.log);
+      std::string line, marked;
+      while (std::getline(log, line))
+        if (const auto at = line.find(kRejectedSamplesMarker); at != std::string::npos)
+          marked = line.substr(at + std::strlen(kRejectedSamplesMarker));
+      if (marked.empty()) continue;
+      const auto j = nlohmann::json::parse(marked, nullptr, false);
+      if (!j.is_discarded()) by_process[c.name] = j;
+    }
+    if (!by_process.empty()) {
+      summary["rejected_samples_by_process"] = by_process;
+      std::ofstream f(summary_path, std::ios::trunc);
+      f << summary.dump(2) << "\n";
     }
   }
   if (!summary.is_null()) {

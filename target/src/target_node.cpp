@@ -109,7 +109,11 @@ int TargetApp::run() {
     }
     if (sensor_in.empty()) node.wait(std::chrono::milliseconds(100));
   }
-  if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
+  if (rejects.total() > 0) {
+    spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
+    // For roundup-launch, which adds it to summary.json (rejected_samples_by_process).
+    spdlog::info("{}{}", kRejectedSamplesMarker, rejects.json());
+  }
   return kExitSuccess;
 }
 

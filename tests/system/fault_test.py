@@ -370,6 +370,12 @@ def case_bad_samples():
         for k in kinds:
             if rej.get(topic, {}).get(k, 0) < 1:
                 run.fail(f"expected summary.json rejected_samples.{topic}.{k} > 0, got {rej}")
+    # The agents' own rejections, collected by the launcher from their logs.
+    by_proc = run.summary().get("rejected_samples_by_process", {})
+    agents = {k: v for k, v in by_proc.items() if k.startswith("agent")}
+    if not agents or not all(v.get("perception", {}).get("not_finite", 0) > 0 for v in agents.values()):
+        run.fail(f"expected summary.json rejected_samples_by_process with every agent's perception.not_finite "
+                 f"> 0, got {by_proc}")
     logs = os.path.join(run.out, "logs")
     for name in sorted(os.listdir(logs)):
         text = lt.read(os.path.join(logs, name))

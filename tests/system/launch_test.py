@@ -33,7 +33,7 @@ import xml.etree.ElementTree as ET
 # QoS misses of the command topic (world_node.cpp), a transport counter.
 WALL_CLOCK_KEYS = ("wall_time_s", "discovery_s", "ticks_per_second", "world_compute_ms_per_tick",
                    "lockstep_wait_ms_per_tick", "dds_samples", "interrupted", "command_deadlines_missed",
-                   "rejected_samples", "lockstep_stall_extensions")
+                   "rejected_samples", "rejected_samples_by_process", "lockstep_stall_extensions")
 
 CSV_HEADER = "tick,time,id,role,x,y,heading,v,assigned_target"
 OUTPUT_FILES = ("scenario.yaml", "summary.json", "trajectories.csv", "obstacles.csv", "events.ndjson",

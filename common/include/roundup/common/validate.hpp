@@ -70,6 +70,10 @@ Reject validate(const SensorFrame& f, int own_id, const Edge& e);
 /// ids in the roster, ascending and unique.
 Reject validate_clock(int64_t tick, const std::vector<int>& live_ids, const Edge& e);
 
+/// A process's last log line about its rejections starts with this, then
+/// RejectLog::json(); roundup-launch collects it into summary.json.
+constexpr const char* kRejectedSamplesMarker = "rejected samples (json): ";
+
 /// Counts rejections per topic and kind; says which ones to log: the first
 /// one of each source (so a misbehaving participant cannot flood the log).
 class RejectLog {

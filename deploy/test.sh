@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up (deploy/setup.sh) and runs every test: unit, component and
 # multi-process (ctest), then the fuzzers for a bounded time
-# (tests/fuzz/run.sh, about 2 minutes; ROUNDUP_SKIP_FUZZ=1 skips them).
+# (tests/fuzz/run.sh, about 4 minutes; ROUNDUP_SKIP_FUZZ=1 skips them).
 # Extra arguments go to ctest (e.g. -L unit) and skip the fuzzers.
 set -euo pipefail
 cd "$(dirname "$0")/.."

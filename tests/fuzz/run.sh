@@ -4,13 +4,13 @@
 # bounded time from its corpus in tests/fuzz/corpus/<target>/ (new inputs go
 # to build/fuzz/work/, the committed corpus is only read). Fails if a target
 # crashes or breaks a property; the crashing input is left in build/fuzz/.
-#   tests/fuzz/run.sh                 every target, FUZZ_SECONDS (12) each, the parser 2x
+#   tests/fuzz/run.sh                 every target, FUZZ_SECONDS (30) each, the parser 2x
 #   FUZZ_SECONDS=60 tests/fuzz/run.sh fuzz_claim
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 out="$root/build/fuzz"
-seconds=${FUZZ_SECONDS:-12}
+seconds=${FUZZ_SECONDS:-30}
 cxx=${FUZZ_CXX:-clang++-14}
 command -v "$cxx" >/dev/null || { echo "fuzz: $cxx not found (deploy/setup.sh installs clang-14)"; exit 1; }
 cmake -S "$here" -B "$out" -DCMAKE_CXX_COMPILER="$cxx" >/dev/null

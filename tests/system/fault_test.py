@@ -495,17 +495,7 @@ def main():
     ap.add_argument("--out", required=True)
     ARGS = ap.parse_args()
     lt.ARGS = ARGS
-    lt.become_subreaper()
-    shutil.rmtree(ARGS.out, ignore_errors=True)
-    os.makedirs(ARGS.out, exist_ok=True)
-    t0 = time.monotonic()
-    try:
-        CASES[ARGS.case]()
-    except Failure as e:
-        print(f"FAIL ({ARGS.case}, {time.monotonic() - t0:.1f} s): {e}", flush=True)
-        return 1
-    print(f"PASS ({ARGS.case}, {time.monotonic() - t0:.1f} s)", flush=True)
-    return 0
+    return lt.run_case(CASES, ARGS.case, ARGS.out)
 
 
 if __name__ == "__main__":

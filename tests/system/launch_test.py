@@ -669,16 +669,26 @@ def main():
         if not os.access(exe, os.X_OK):
             print(f"FAIL: {exe} is not an executable", flush=True)
             return 1
+    return run_case(CASES, ARGS.case, ARGS.out)
+
+
+def run_case(cases, case, out, skip=()):
+    """Runs one case of a driver (this one, fault_test.py, tools_test.py): we become the subreaper of
+    what it starts, it gets a clean output folder, and PASS / FAIL (exit 1) / SKIP (an exception of
+    `skip`, a (type, exit code) pair) is printed with its time."""
     become_subreaper()
-    shutil.rmtree(ARGS.out, ignore_errors=True)
-    os.makedirs(ARGS.out, exist_ok=True)
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out, exist_ok=True)
     t0 = time.monotonic()
     try:
-        CASES[ARGS.case]()
+        cases[case]()
     except Failure as e:
-        print(f"FAIL ({ARGS.case}, {time.monotonic() - t0:.1f} s): {e}", flush=True)
+        print(f"FAIL ({case}, {time.monotonic() - t0:.1f} s): {e}", flush=True)
         return 1
-    print(f"PASS ({ARGS.case}, {time.monotonic() - t0:.1f} s)", flush=True)
+    except (skip[0] if skip else ()) as e:  # an empty tuple catches nothing
+        print(f"SKIP ({case}): {e}", flush=True)
+        return skip[1]
+    print(f"PASS ({case}, {time.monotonic() - t0:.1f} s)", flush=True)
     return 0
 
 

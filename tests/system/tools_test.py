@@ -679,20 +679,7 @@ def main():
     ap.add_argument("--out", required=True)
     ARGS = ap.parse_args()
     lt.ARGS = argparse.Namespace(launch=os.path.join(ARGS.bin, "roundup-launch"), out=ARGS.out, index=ARGS.index)
-    lt.become_subreaper()
-    shutil.rmtree(ARGS.out, ignore_errors=True)
-    os.makedirs(ARGS.out, exist_ok=True)
-    t0 = time.monotonic()
-    try:
-        CASES[ARGS.case]()
-    except Skip as e:
-        print(f"SKIP ({ARGS.case}): {e}", flush=True)
-        return SKIP
-    except Failure as e:
-        print(f"FAIL ({ARGS.case}, {time.monotonic() - t0:.1f} s): {e}", flush=True)
-        return 1
-    print(f"PASS ({ARGS.case}, {time.monotonic() - t0:.1f} s)", flush=True)
-    return 0
+    return lt.run_case(CASES, ARGS.case, ARGS.out, skip=(Skip, SKIP))
 
 
 if __name__ == "__main__":

@@ -374,6 +374,19 @@ fdds::DataWriter* Node::writer(TopicKind k) {
   // the last clock of a run otherwise missed the world's 2 s wait for its
   // acknowledgement and the UAV processes saw the world vanish (exit 4).
   wqos.reliable_writer_qos().times.heartbeatPeriod = to_duration(0.2);
+  if (q.periodic && q.reliable) {
+    // The periodic topics carry one sample per UAV per tick, each replaced
+    // by the next: no positive ACKNACK per sample and no heartbeat
+    // piggybacked on each DATA (which made every reader answer with one).
+    // Reliability stays: the periodic heartbeat (0.2 s) lets a reader
+    // that missed a sample NACK it, and the writer resends it. This halves
+    // the messages on the tick path (docs/benchmarks.md: 200 -> ~290
+    // lockstep ticks/s). Readers disable positive ACKs too (readers
+    // without it, such as other vendors' tools, still match).
+    wqos.reliable_writer_qos().disable_positive_acks.enabled = true;
+    wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(1.0);
+    wqos.reliable_writer_qos().disable_heartbeat_piggyback = true;
+  }
   fdds::DataWriter* w = publisher_->create_datawriter(topic(k), wqos);
   if (!w) throw std::runtime_error(std::string("cannot create a writer on ") + topic_name(k));
   writers_[k] = w;
@@ -384,6 +397,7 @@ fdds::DataReader* Node::reader(TopicKind k, int filter_id) {
   const TopicQos q = topic_qos(k);
   fdds::DataReaderQos rqos = fdds::DATAREADER_QOS_DEFAULT;
   apply_common(rqos, q, opt_.max_uavs, keyed(k), q.reader_depth);
+  if (q.periodic && q.reliable) rqos.reliable_reader_qos().disable_positive_ACKs.enabled = true;  // see writer()
   fdds::TopicDescription* desc = topic(k);
   if (filter_id >= 0) {
     // DESIGN.md: a reader takes only its own id (content-filtered topic).

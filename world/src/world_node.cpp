@@ -201,16 +201,19 @@ int WorldApp::run() {
     const auto t0 = steady::now();
     const std::vector<SensorFrame> frames = world.sense();
     const std::vector<int> live = world.live_ids();
-    for (const auto& f : frames) {
-      msg::SensorFrame m = dds::to_msg(f);
-      sensor_w->write(&m);
-    }
+    // The clock first: it reaches every process before its frame (one
+    // writer participant, one receive queue per process), so the UAV
+    // processes wake on their frame alone and find the clock there.
     msg::Clock cm;
     cm.tick(world.tick());
     cm.sim_time_ns(world.sim_time_ns());
     cm.roster_version(static_cast<uint32_t>(live.size()));
     for (int id : live) cm.live_ids().push_back(static_cast<uint16_t>(id));
     clock_w->write(&cm);
+    for (const auto& f : frames) {
+      msg::SensorFrame m = dds::to_msg(f);
+      sensor_w->write(&m);
+    }
     // Ground truth for observers only: skipped while nobody subscribes.
     const bool observed = dds::matched(state_w) > 0;
     for (const auto& b : world.bodies()) {

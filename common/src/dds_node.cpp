@@ -361,9 +361,7 @@ fdds::Topic* Node::topic(TopicKind k) {
   return t;
 }
 
-fdds::DataWriter* Node::writer(TopicKind k) {
-  auto it = writers_.find(k);
-  if (it != writers_.end()) return it->second;
+fdds::DataWriterQos Node::writer_qos(TopicKind k) const {
   const TopicQos q = topic_qos(k);
   fdds::DataWriterQos wqos = fdds::DATAWRITER_QOS_DEFAULT;
   apply_common(wqos, q, opt_.max_uavs, keyed(k), q.depth);
@@ -387,9 +385,36 @@ fdds::DataWriter* Node::writer(TopicKind k) {
     wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(1.0);
     wqos.reliable_writer_qos().disable_heartbeat_piggyback = true;
   }
-  fdds::DataWriter* w = publisher_->create_datawriter(topic(k), wqos);
+  return wqos;
+}
+
+fdds::DataWriter* Node::writer(TopicKind k) {
+  auto it = writers_.find(k);
+  if (it != writers_.end()) return it->second;
+  fdds::DataWriter* w = publisher_->create_datawriter(topic(k), writer_qos(k));
   if (!w) throw std::runtime_error(std::string("cannot create a writer on ") + topic_name(k));
   writers_[k] = w;
+  return w;
+}
+
+std::string uav_partition(int id) { return "uav_" + std::to_string(id); }
+
+bool partitioned(TopicKind k) { return k == TopicKind::Sensor; }
+
+fdds::DataWriter* Node::writer(TopicKind k, int partition_id) {
+  if (partition_id < 0) return writer(k);
+  auto it = partition_writers_.find({k, partition_id});
+  if (it != partition_writers_.end()) return it->second;
+  fdds::Publisher*& pub = partition_publishers_[partition_id];
+  if (!pub) {
+    fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+    pq.partition().push_back(uav_partition(partition_id).c_str());
+    pub = participant_->create_publisher(pq);
+    if (!pub) throw std::runtime_error("cannot create the publisher of partition " + uav_partition(partition_id));
+  }
+  fdds::DataWriter* w = pub->create_datawriter(topic(k), writer_qos(k));
+  if (!w) throw std::runtime_error(std::string("cannot create a writer on ") + topic_name(k));
+  partition_writers_[{k, partition_id}] = w;
   return w;
 }
 
@@ -406,7 +431,18 @@ fdds::DataReader* Node::reader(TopicKind k, int filter_id) {
                                                      {std::to_string(filter_id)}, kUavIdFilter);
     if (!desc) throw std::runtime_error("cannot create content-filtered topic " + name);
   }
-  fdds::DataReader* r = subscriber_->create_datareader(desc, rqos);
+  fdds::Subscriber* sub = subscriber_;
+  if (filter_id >= 0 && partitioned(k)) {
+    fdds::Subscriber*& ps = partition_subscribers_[filter_id];
+    if (!ps) {
+      fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+      sq.partition().push_back(uav_partition(filter_id).c_str());
+      ps = participant_->create_subscriber(sq);
+      if (!ps) throw std::runtime_error("cannot create the subscriber of partition " + uav_partition(filter_id));
+    }
+    sub = ps;
+  }
+  fdds::DataReader* r = sub->create_datareader(desc, rqos);
   if (!r) throw std::runtime_error(std::string("cannot create a reader on ") + topic_name(k));
   r->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   waitset_.attach_condition(r->get_statuscondition());

@@ -138,7 +138,6 @@ int forge_main(int argc, char** argv) {
         auto* command_w = node.writer(TopicKind::Command);
         auto* claim_w = node.writer(TopicKind::Claim);
         auto* perception_w = node.writer(TopicKind::Perception);
-        auto* sensor_w = node.writer(TopicKind::Sensor);
         auto* clock_w = node.writer(TopicKind::Clock);
         const auto info = dds::wait_for_scenario(node, scenario_r, startup_timeout, stop);
         if (!info) {
@@ -214,7 +213,7 @@ int forge_main(int argc, char** argv) {
             f.position = Vec2(p.arena.width / 2, p.arena.height / 2);
             f.heading = heading;
             msg::SensorFrame m = dds::to_msg(f);
-            sensor_w->write(&m);
+            node.writer(TopicKind::Sensor, f.uav_id)->write(&m);  // into the victim's partition
             ++written;
           };
           const auto clock = [&](std::vector<int> live, bool fin) {

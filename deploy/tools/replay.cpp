@@ -17,6 +17,7 @@
 #include <spdlog/spdlog.h>
 
 #include "base64.hpp"
+#include "roundup.h"
 #include "roundup/common/dds_node.hpp"
 #include "roundup/common/scenario.hpp"
 #include "roundup/world/report.hpp"
@@ -160,6 +161,19 @@ int run_replay(const ReplayOptions& opt, const std::atomic<bool>& stop) {
   std::map<dds::TopicKind, std::pair<fdds::DataWriter*, fdds::TypeSupport>> writers;
   for (const auto& e : entries)
     if (!writers.count(e.kind)) writers[e.kind] = {node.writer(e.kind), dds::make_type_support(e.kind)};
+  // The writers of partitioned topics (one per UAV) exist before the
+  // delay too, so that readers have matched them by the first sample.
+  for (const auto& e : entries) {
+    if (!dds::partitioned(e.kind)) continue;
+    auto& ts = writers[e.kind].second;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(e.cdr.size()));
+    std::copy(e.cdr.begin(), e.cdr.end(), payload.data);
+    payload.length = static_cast<uint32_t>(e.cdr.size());
+    void* sample = ts.create_data();
+    if (ts->deserialize(&payload, sample))
+      node.writer(e.kind, static_cast<const msg::SensorFrame*>(sample)->uav_id());
+    ts.delete_data(sample);
+  }
   spdlog::info("replaying {} samples of {} topics onto domain {} at rate {}", entries.size(), writers.size(),
                opt.domain, opt.rate);
   const auto t_wait = steady::now() + std::chrono::duration<double>(opt.delay);
@@ -182,7 +196,11 @@ int run_replay(const ReplayOptions& opt, const std::atomic<bool>& stop) {
     void* sample = ts.create_data();
     const bool ok = ts->deserialize(&payload, sample);
     if (ok) {
-      w->write(sample);
+      // Sensor frames go into their UAV's partition, as the world writes them.
+      if (dds::partitioned(e.kind))
+        node.writer(e.kind, static_cast<const msg::SensorFrame*>(sample)->uav_id())->write(sample);
+      else
+        w->write(sample);
       ++written;
     }
     ts.delete_data(sample);

@@ -135,7 +135,19 @@ void Tap::subscribe(dds::TopicKind k, int depth) {
   q.resource_limits().allocated_samples = 64;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   q.data_sharing().off();
-  s.reader = subscriber_->create_datareader(topic, q);
+  // Samples of a partitioned topic (the sensor frames) are in one
+  // partition per UAV: read them all.
+  fdds::Subscriber* sub = subscriber_;
+  if (dds::partitioned(k)) {
+    if (!any_partition_) {
+      fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+      sq.partition().push_back("*");
+      any_partition_ = participant_->create_subscriber(sq);
+      if (!any_partition_) throw std::runtime_error("cannot create a DDS subscriber of every partition");
+    }
+    sub = any_partition_;
+  }
+  s.reader = sub->create_datareader(topic, q);
   if (!s.reader) throw std::runtime_error(std::string("cannot create a reader on ") + info.name);
   s.reader->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   waitset_.attach_condition(s.reader->get_statuscondition());

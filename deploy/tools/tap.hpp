@@ -90,6 +90,7 @@ class Tap : public fdds::DomainParticipantListener {
   };
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  fdds::Subscriber* any_partition_ = nullptr;  // partition "*": partitioned topics
   std::vector<Sub> subs_;
   fdds::WaitSet waitset_;
   fdds::GuardCondition guard_;

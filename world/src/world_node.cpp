@@ -47,7 +47,6 @@ int WorldApp::run() {
   dds::Node& node = *node_;
   auto* scenario_w = node.writer(TopicKind::Scenario);
   auto* clock_w = node.writer(TopicKind::Clock);
-  auto* sensor_w = node.writer(TopicKind::Sensor);
   auto* state_w = node.writer(TopicKind::State);
   auto* event_w = node.writer(TopicKind::Event);
   auto* status_w = node.writer(TopicKind::Status);
@@ -58,6 +57,8 @@ int WorldApp::run() {
     scenario_w->write(&sm);
   }
   const int n_uavs = static_cast<int>(info.roster.size());
+  // One sensor writer per UAV, each in that UAV's partition (dds_node.hpp).
+  for (const auto& e : info.roster) node.writer(TopicKind::Sensor, e.uav_id);
   spdlog::info("scenario '{}': mission UAVs {}, targets {}, obstacles {} static + {} dynamic, seed {}, "
                "{} clock, method {}; waiting for {} processes on domain {}",
                p.name, p.uav.count, p.target.count, p.obstacles.static_count, p.obstacles.dynamic_count,
@@ -109,7 +110,9 @@ int WorldApp::run() {
     take_commands();
     for (const auto& c : cmd_in)
       if (c.tick() == -1 && roster_ids.count(c.uav_id())) hello.insert(c.uav_id());
-    return static_cast<int>(hello.size()) == n_uavs && dds::matched(sensor_w) >= n_uavs &&
+    bool sensors = true;
+    for (const auto& e : info.roster) sensors = sensors && dds::matched(node.writer(TopicKind::Sensor, e.uav_id)) >= 1;
+    return static_cast<int>(hello.size()) == n_uavs && sensors &&
            dds::matched(clock_w) >= n_uavs;
   };
   if (!dds::wait_until(node, all_ready, opt_.startup_timeout, stop_)) {
@@ -212,7 +215,7 @@ int WorldApp::run() {
     clock_w->write(&cm);
     for (const auto& f : frames) {
       msg::SensorFrame m = dds::to_msg(f);
-      sensor_w->write(&m);
+      node.writer(TopicKind::Sensor, f.uav_id)->write(&m);
     }
     // Ground truth for observers only: skipped while nobody subscribes.
     const bool observed = dds::matched(state_w) > 0;

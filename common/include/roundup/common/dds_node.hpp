@@ -90,6 +90,12 @@ struct NodeOptions {
 /// profile cannot be loaded.
 fdds::DomainParticipantQos participant_qos(const NodeOptions& opt);
 
+/// The DDS partition of one UAV's samples on a partitioned() topic.
+std::string uav_partition(int id);
+/// Topics whose samples go to one UAV only (roundup/sensor): written by
+/// Node::writer(k, id) into uav_partition(id); tools read them in "*".
+bool partitioned(TopicKind k);
+
 /// Owns a DomainParticipant and everything in it.
 class Node : public fdds::DomainParticipantListener {
  public:
@@ -100,9 +106,16 @@ class Node : public fdds::DomainParticipantListener {
 
   /// A writer for topic k with DESIGN.md's QoS (created once; cached).
   fdds::DataWriter* writer(TopicKind k);
+  /// A writer for topic k in the partition of one UAV ("uav_<id>"): it
+  /// reaches only that UAV's reader(k, id) and readers of every partition
+  /// ("*", the tools). Used for the sensor frames, see reader().
+  fdds::DataWriter* writer(TopicKind k, int partition_id);
   /// A reader for topic k; `filter_id >= 0` makes it a content-filtered
-  /// reader of that uav_id only ("uav_id = %0"). Its status condition is
-  /// attached to the node's WaitSet (data available).
+  /// reader of that uav_id only ("uav_id = %0"), and on a partitioned()
+  /// topic also a reader of partition uav_partition(id) only: the writer
+  /// sends each sample to its one reader instead of a GAP to every other
+  /// (writer-side content filtering in Fast DDS 2.9 does). Its status
+  /// condition is attached to the node's WaitSet (data available).
   fdds::DataReader* reader(TopicKind k, int filter_id = -1);
 
   /// Whether new data on `r` wakes wait() (default: yes). Readers whose
@@ -147,6 +160,10 @@ class Node : public fdds::DomainParticipantListener {
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<TopicKind, fdds::Topic*> topics_;
   std::map<TopicKind, fdds::DataWriter*> writers_;
+  std::map<std::pair<TopicKind, int>, fdds::DataWriter*> partition_writers_;
+  std::map<int, fdds::Publisher*> partition_publishers_;
+  std::map<int, fdds::Subscriber*> partition_subscribers_;
+  fdds::DataWriterQos writer_qos(TopicKind k) const;
   std::vector<fdds::DataReader*> readers_;
   fdds::WaitSet waitset_;
   fdds::GuardCondition guard_;

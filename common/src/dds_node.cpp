@@ -251,8 +251,11 @@ namespace {
 // it (up to its 512-message queue); with the default 512 KB segment those
 // fill a sender's whole segment within ~0.1 s of lockstep traffic and every
 // process writing to the dead peer stalls until Fast DDS drops the port
-// (docs/design-notes.md "Failures and recovery"). Pages are touched only as
-// used. ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4
+// (docs/design-notes.md "Failures and recovery"). 2 MB holds a full queue
+// of the largest samples sent to one peer (sensor frames, ~1.5 KB, one per
+// tick since they are partitioned per UAV); Fast DDS touches the whole
+// segment, so it counts in every process's resident memory (4 MB put the
+// world at 31.7 MB, over the 30 MB bar). ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4
 // only. Only when the QoS still has the builtin transports: transports set
 // otherwise (an XML profile, say) are left alone.
 void apply_transports(fdds::DomainParticipantQos& pqos, const NodeOptions& opt) {

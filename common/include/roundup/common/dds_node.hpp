@@ -80,7 +80,7 @@ struct NodeOptions {
   std::string name;            ///< participant name, e.g. "roundup-agent-3"
   double lease_s = 1.5;        ///< participant lease duration
   int max_uavs = 256;          ///< sizes keyed readers' resource limits
-  uint32_t shm_segment_bytes = 4u << 20;  ///< shared-memory segment per participant (see dds_node.cpp)
+  uint32_t shm_segment_bytes = 2u << 20;  ///< shared-memory segment per participant (see dds_node.cpp)
 };
 
 /// The participant QoS of every roundup process: the factory's default

@@ -367,8 +367,21 @@ bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavP
 // move, so standing still always obeys it), so a UAV already inside the
 // margin never closes in further. Returns the worst slack, m (>= 0: the
 // command obeys the rule).
+//
+// `floor >= 0` relaxes the rule for sensed UAVs and targets: the gap may
+// shrink, but not below `floor`. The filter uses it only when the strict rule
+// leaves no moving command at all (`floor` = 0.9 of the margin, and only
+// while the law asks for more than hover_below): two hovering unicycles a couple of metres
+// apart, each with its nose slightly towards the other, can otherwise never
+// move again (neither can turn without a step that closes in a little; seen
+// as pairs hovering for the rest of the run, 40 m from their slots). With
+// every UAV obeying the relaxed rule against the others' current positions,
+// a gap below `floor` can shrink by at most one step of the other per tick
+// and then only grow.
+constexpr double kDeadlockFloor = 0.9;  // of the safety margin, see safety_filter
+
 double step_slack(const ControlInput& in, double v, const ControlParams& cp, const UavParams& up,
-                  const ArenaParams& arena) {
+                  const ArenaParams& arena, double floor = -1.0) {
   const double dt = in.step_dt;
   const Vec2 step = v * dt * Vec2(std::cos(in.heading), std::sin(in.heading));
   // The own position is known to ~1 m only, so near a wall we cannot tell
@@ -393,7 +406,8 @@ double step_slack(const ControlInput& in, double v, const ControlParams& cp, con
     if (gap0 >= keep + up.v_max * dt) return;
     for (const Vec2& x : xs) {
       const double gap1 = (x - n.position).norm() - 2.0 * up.radius;
-      worst = std::min(worst, gap1 - std::min(gap0, keep));
+      const double need = std::min(gap0, keep);
+      worst = std::min(worst, gap1 - (floor >= 0.0 ? std::min(need, floor) : need));
     }
   };
   for (const auto& n : in.uavs) neighbour(n);
@@ -447,13 +461,26 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   double best_cost = INFINITY, relaxed_cost = INFINITY, safest_clear = -INFINITY, relaxed_moving_cost = INFINITY;
   int first_tier_moving = 0;
   double least_bad_slack = -INFINITY;
+  // Deadlock between hovering neighbours (see step_slack): if the law wants
+  // to move and no moving command obeys the strict rule, relax it to a gap
+  // floor of half the margin.
+  double floor = -1.0;
+  if (cp.unstick && desired.norm() > cp.hover_below) {
+    bool moving_ok = false;
+    for (int iv = 1; iv <= 4 && !moving_ok; ++iv)
+      moving_ok = step_slack(in, up.v_max * iv / 4.0, cp, up, arena) >= kSlackTol;
+    // 0.9 of the margin: tried 0.5 / 0.75 / 0.9 / 1.0 on the 12 scenarios x
+    // 100 seeds: 1057 / 1056 / 1059 / 1053 successes, smallest UAV-UAV gap
+    // 0.06 / 0.44 / 0.88 / 0.77 m, a UAV-target collision with 0.5 and 0.75.
+    if (!moving_ok) floor = kDeadlockFloor * cp.safety_margin;
+  }
   for (int iv = 0; iv <= 4; ++iv) {
     const double v = up.v_max * iv / 4.0;
     const double w_max = up.r_min > 0 ? v / up.r_min : 0.0;
     // The one-step rule depends on v only (the world moves along the
     // pre-step heading). Commands that break it are not candidates; if all
     // do, the one that breaks it least is used.
-    const double slack = step_slack(in, v, cp, up, arena);
+    const double slack = step_slack(in, v, cp, up, arena, floor);
     if (slack < kSlackTol) {
       if (slack > least_bad_slack) {
         least_bad_slack = slack;

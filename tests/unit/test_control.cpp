@@ -618,5 +618,33 @@ TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   EXPECT_GT(away.v, 0.0);
 }
 
+TEST(SafetyFilter, TwoHoveringNeighboursNoseToNoseCanLeave) {
+  // Seen in dispersed-free seed 30: two hovering UAVs 4.1 m apart, each with
+  // its nose a little towards the other, their slots 30 m away behind them.
+  // Every forward step closes in on the other by a few centimetres, so the
+  // strict one-step rule left hovering only, for the rest of the run. The
+  // relaxed rule lets the gap shrink to 0.9 of the margin (1.8 m here).
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(129, 73);
+  in.heading = -78.0 * kPi / 180.0;
+  in.step_dt = 0.1;
+  const Vec2 other(133, 72);
+  in.uavs = {NeighbourView{5, other, Vec2(0, 0)}};
+  const Vec2 desired(-33, -10);
+  const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
+  ASSERT_GT(nominal.v, 0.0);
+  const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
+  EXPECT_GT(c.v, 0.0);
+  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  EXPECT_GE((next - other).norm() - 2.0 * up.radius, 0.9 * cp.safety_margin - 1e-9);
+  EXPECT_LT((next - other).norm(), (in.position - other).norm());  // it does close in a little
+  // without the unstick rules: the old deadlock
+  cp.unstick = false;
+  EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
+}
+
 }  // namespace
 }  // namespace roundup::agent

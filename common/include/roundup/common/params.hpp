@@ -147,7 +147,9 @@ struct ControlParams {
   /// much within the roll-out (they redraw their velocity every few seconds)
   double obstacle_unsure = 2.0;
   /// when hovering is the only command keeping the full margin but the law
-  /// wants to move, take the best moving one keeping a quarter of it
+  /// wants to move, take the best moving one keeping a quarter of it; when
+  /// no moving command obeys the one-step rule, relax it to a gap floor of
+  /// 0.9 of the margin (control.cpp, safety_filter)
   bool unstick = true;
 };
 

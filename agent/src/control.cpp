@@ -198,8 +198,22 @@ ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, cons
   // goal-seeking part (attraction + swarm) around them (Chang (27)-(30)).
   const Vec2 goal_seeking = t.attraction + t.swarm;
   for (const auto& o : in.obstacles) {
-    t.obstacle += obstacle_repulsion(x, o, cp.beta, up.d_max);
-    t.rotation += rotational_field(x, goal_seeking, o, cp.k_rot, up.d_max);
+    const Vec2 rep = obstacle_repulsion(x, o, cp.beta, up.d_max);
+    t.obstacle += rep;
+    // (27) scales the rotational vector by |f_desire|. Ours: by at least
+    // k_rot_rep times this obstacle's repulsion. Close to an obstacle between
+    // a UAV and its slot, (14) is ten times the attraction, so Chang's field
+    // was too weak to turn the UAV round it and it hovered in the local
+    // minimum for the rest of the run (seen in 15 of 19 failed dispersed
+    // runs). 12 scenarios x 100 seeds, k_rot_rep 0 / 0.5 / 1 / 1.25 / 1.5 /
+    // 1.75 / 2.5: 1059 / 1057 / 1064 / 1073 / 1074 / 1056 / 1060 successes,
+    // 20 / 25 / 18 / 16 / 14 / 20 / 20 runs with a collision; on seeds
+    // 1001-1100, 0 vs 1.5: 1085 vs 1082 successes, 21 vs 17 collision runs.
+    const double gs = goal_seeking.norm();
+    const Vec2 desire = (gs > kTiny && cp.k_rot_rep * rep.norm() > gs)
+                            ? Vec2(goal_seeking * (cp.k_rot_rep * rep.norm() / gs))
+                            : goal_seeking;
+    t.rotation += rotational_field(x, desire, o, cp.k_rot, up.d_max);
   }
 
   t.wall = wall_repulsion(x, arena, cp.k_wall, cp.wall_range);

@@ -490,6 +490,8 @@ std::vector<Field> make_fields() {
       field(control, "k_swarm", &C::k_swarm, non_negative(), "1/s", "scale of the swarm term (18)"),
       field(control, "k_rot", &C::k_rot, non_negative(), "",
             "rotational field gain around obstacles (Chang (28)-(29))"),
+      field(control, "k_rot_rep", &C::k_rot_rep, non_negative(), "",
+            "the rotational field scales with max(|f_desire|, k_rot_rep x the obstacle's repulsion (14)); 0: Chang's |f_desire| only"),
       field(control, "wall_range", &C::wall_range, non_negative(), "m",
             "wall repulsion starts this far from a wall"),
       field(control, "k_wall", &C::k_wall, non_negative(), "",

@@ -294,6 +294,31 @@ TEST(ToUnicycle, LimitsHoldOverRandomSweep) {
 
 // ---------------------------------------------------------------- compute_terms
 
+TEST(ComputeTerms, RotationalFieldFollowsTheRepulsionNearAnObstacle) {
+  // A UAV 2 m from the surface of an obstacle that lies between it and its
+  // goal: (14) is much larger than the attraction, so (27)'s |f_desire|
+  // scaling is replaced by k_rot_rep |f_rep| (ours); k_rot_rep = 0 gives
+  // Chang's field. The goal is slightly to the left of the line of sight, so
+  // the field is the line of sight rotated +90 deg: (0, 1).
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.has_goal = true;
+  in.goal = Vec2(130, 101);
+  in.obstacles = {ObstacleView{Vec2(112, 100), Vec2(0, 0), 10.0}};
+  const ControlTerms t = compute_terms(in, cp, up, arena);
+  const double d = 2.0;  // surface distance
+  const double rep = obstacle_repulsion(in.position, in.obstacles[0], cp.beta, up.d_max).norm();
+  ASSERT_GT(cp.k_rot_rep * rep, t.attraction.norm());
+  const double fade = (up.d_max - d) / up.d_max;
+  expect_vec(t.rotation, 0.0, cp.k_rot * cp.k_rot_rep * rep * fade);
+  cp.k_rot_rep = 0.0;
+  const ControlTerms chang = compute_terms(in, cp, up, arena);
+  expect_vec(chang.rotation, 0.0, cp.k_rot * (t.attraction + t.swarm).norm() * fade);
+}
+
 TEST(ComputeTerms, HandCombination) {
   ControlParams cp;  // the hand values below use mu1 = 0.6, mu2 = 0.05
   cp.mu1 = 0.6;

@@ -87,6 +87,7 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(control.w3);
   ROUNDUP_EXPECT_FIELD(control.k_swarm);
   ROUNDUP_EXPECT_FIELD(control.k_rot);
+  ROUNDUP_EXPECT_FIELD(control.k_rot_rep);
   ROUNDUP_EXPECT_FIELD(control.wall_range);
   ROUNDUP_EXPECT_FIELD(control.k_wall);
   ROUNDUP_EXPECT_FIELD(control.brake_accel);
@@ -350,6 +351,7 @@ Params unusual_params() {
   p.control.w3 = 1.3;
   p.control.k_swarm = 0.021;
   p.control.k_rot = 0.81;
+  p.control.k_rot_rep = 1.51;
   p.control.wall_range = 5.1;
   p.control.k_wall = 41;
   p.control.brake_accel = 6.1;
@@ -393,7 +395,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 96u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 97u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;

@@ -121,6 +121,9 @@ struct ControlParams {
   double w3 = 1.0;
   double k_swarm = 0.02;     ///< 1/s, scale of the swarm term (18)
   double k_rot = 0.8;        ///< rotational field gain (Chang (28)-(29)), dimensionless
+  /// (ours) the rotational field scales with max(|f_desire|, k_rot_rep |f_rep|)
+  /// of the obstacle's repulsion (14), not |f_desire| alone; 0: Chang's (27)
+  double k_rot_rep = 1.5;
   double wall_range = 5.0;   ///< m, wall repulsion starts this far from a wall
   double k_wall = 40.0;      ///< wall repulsion gain (same form as (14))
   double brake_accel = 6.0;  ///< m/s^2, a of the safe-braking curve (Cao (35))

@@ -77,8 +77,10 @@ allocator::Allocation AgentCore::allocate(const std::vector<PursuerState>& pursu
       candidates_.push_back(Claim::SlotCost{t.id, 0, (t.position - frame_position_).norm()});
     return allocator::allocate_greedy(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena);
   }
+  // Method auction keeps every pursuer in the auction (no search reserve).
+  const int reserve = p_.method == Method::Hungarian ? search_reserve_ : 0;
   const allocator::SlotProblem problem =
-      allocator::build_slot_problem(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena);
+      allocator::build_slot_problem(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena, reserve);
   if (const int row = problem.row(id_); row >= 0) {
     for (std::size_t j = 0; j < problem.slots.size(); ++j) {
       const auto& s = problem.slots[j];
@@ -94,7 +96,8 @@ allocator::Allocation AgentCore::allocate(const std::vector<PursuerState>& pursu
   // hungarian: the conflict rule's pins, then the exact assignment.
   const std::vector<allocator::Pin> pins = resolve_conflicts(heard_claims);
   conflicts_resolved_ = static_cast<uint32_t>(pins.size());
-  return allocator::allocate_hungarian(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena, pins);
+  return allocator::allocate_hungarian(pursuers, tracks, tick, p_.time.dt, p_.allocation, p_.arena, pins,
+                                       reserve);
 }
 
 ControlInput AgentCore::control_input(const SensorFrame& frame,
@@ -117,8 +120,9 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
   const allocator::Allocation& A = fallback ? *last_held_ : allocation_;
   const allocator::Assignment* mine = has_allocation_ ? A.find(id_) : nullptr;
   if (!mine || mine->cluster < 0) {
-    if (picture_.empty() && p_.allocation.search_radius > 0) {
-      // No target known to anyone: sweep a rotating ring around the arena
+    if ((picture_.empty() || search_reserve_ > 0) && p_.allocation.search_radius > 0) {
+      // No target known to anyone, or a live target nobody senses and this
+      // pursuer held back for it: sweep a rotating ring around the arena
       // centre (our choice; the paper assumes the targets are sensed).
       const double t = static_cast<double>(frame.tick) * p_.time.dt;
       const double a = 2.0 * kPi * (id_ - 1) / std::max(1, p_.uav.count) + p_.allocation.search_rate * t;
@@ -260,6 +264,18 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   for (const Perception* p : perceptions) {
     auto it = previous_target.find(p->uav_id);
     pursuers.push_back(PursuerState{p->uav_id, p->position, it == previous_target.end() ? -1 : it->second});
+  }
+
+  // Live targets in nobody's picture (never seen, or their track expired):
+  // k pursuers per such target are held back from the rings, as far as the
+  // known targets leave spare ones, and search (ours: with sensing ranges
+  // the swarm otherwise piles the spare pursuers onto the known targets
+  // and never finds the others; seen in most timeouts of the free maps).
+  {
+    int missing = 0;
+    for (int id : in.live_ids)
+      if (is_target_id(id) && !picture_.has(id)) ++missing;
+    search_reserve_ = p_.allocation.search_radius > 0 ? p_.allocation.k * missing : 0;
   }
 
   // 3-4. Escape mode, capacities, slots, assignment, once per period.

@@ -265,7 +265,8 @@ std::vector<int> capacities(const std::vector<int>& cluster_sizes, int n_pursuer
 
 SlotProblem build_slot_problem(const std::vector<PursuerState>& pursuers,
                                const std::vector<TargetTrack>& targets, int64_t now_tick,
-                               double dt, const AllocationParams& ap, const ArenaParams& arena) {
+                               double dt, const AllocationParams& ap, const ArenaParams& arena,
+                               int search_reserve) {
   Prepared in = prepare(pursuers, targets, now_tick, dt, ap.lookahead, "build_slot_problem");
   SlotProblem pr;
   pr.pursuers = std::move(in.pursuers);
@@ -304,7 +305,11 @@ SlotProblem build_slot_problem(const std::vector<PursuerState>& pursuers,
 
   // (25) capacities, then capacity slots evenly on each ring, the first one
   // on the side facing the swarm centroid.
-  const std::vector<int> cap = capacities(sizes, static_cast<int>(ps.size()), ap.k, rank);
+  // Pursuers held back to search: never those the known targets need.
+  const long long needed = static_cast<long long>(ap.k) * static_cast<long long>(ts.size());
+  const int spare = static_cast<int>(std::max<long long>(0, static_cast<long long>(ps.size()) - needed));
+  const int reserve = std::clamp(search_reserve, 0, spare);
+  const std::vector<int> cap = capacities(sizes, static_cast<int>(ps.size()) - reserve, ap.k, rank);
   for (std::size_t c = 0; c < out.clusters.size(); ++c) {
     auto& cl = out.clusters[c];
     cl.capacity = cap[c];
@@ -406,8 +411,8 @@ Allocation make_allocation(const SlotProblem& pr, const std::vector<int>& column
 Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
                               const std::vector<TargetTrack>& targets, int64_t now_tick,
                               double dt, const AllocationParams& ap, const ArenaParams& arena,
-                              const std::vector<Pin>& pins) {
-  SlotProblem pr = build_slot_problem(pursuers, targets, now_tick, dt, ap, arena);
+                              const std::vector<Pin>& pins, int search_reserve) {
+  SlotProblem pr = build_slot_problem(pursuers, targets, now_tick, dt, ap, arena, search_reserve);
   if (pr.slots.empty()) return make_allocation(pr, {});
   // Pins: the pinned pursuer can take only its slot, nobody else can take it.
   // Infinite costs only remove pairs; the optimum over what is left is exact.

@@ -536,7 +536,7 @@ std::vector<Field> make_fields() {
       field(allocation, "track_timeout", &A::track_timeout, positive(), "s",
             "an unseen target's fused track is dropped after this"),
       field(allocation, "search_radius", &A::search_radius, non_negative(), "m",
-            "with no target known, UAVs sweep a ring of this radius around the arena centre"),
+            "with no target known (or a live target in nobody's picture: the pursuers held back for it) UAVs sweep a ring of this radius around the arena centre; 0 = no search"),
       field(allocation, "search_rate", &A::search_rate, non_negative(), "rad/s",
             "angular speed of the search ring"),
       field(allocation, "auction_epsilon", &A::auction_epsilon, positive(), "m",

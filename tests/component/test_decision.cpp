@@ -85,6 +85,7 @@ struct MiniSwarm {
   std::map<int, Vec2> pos;
   std::map<int, double> heading;
   std::map<int, Vec2> targets;  // fixed positions
+  std::set<int> hidden;         // live targets nobody senses
   std::map<int, Perception> last_perception;
   std::map<int, Claim> last_claim;
   std::map<int, Bid> last_bid;
@@ -111,7 +112,8 @@ struct MiniSwarm {
     std::map<int, Bid> next_b;
     for (int id : ids) {
       std::vector<Detection> tds, uds;
-      for (const auto& [t, tp] : targets) tds.push_back(det(t, tp));
+      for (const auto& [t, tp] : targets)
+        if (!hidden.count(t)) tds.push_back(det(t, tp));
       for (int o : ids)
         if (o != id) uds.push_back(det(o, pos[o]));
       DecisionInput in;
@@ -403,6 +405,36 @@ TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
   EXPECT_GT(v_last, p.control.v_turn_min);
   EXPECT_NEAR((x - centre).norm(), p.allocation.search_radius, 10.0)
       << "at (" << x.x() << ", " << x.y() << ")";
+}
+
+// A live target that nobody senses: k pursuers beyond those the known
+// targets need are held back and fly the search ring, instead of piling onto
+// the known targets (the pursuers the assignment needs least).
+TEST(DecisionSearch, SparePursuersSearchForATargetNobodySenses) {
+  std::vector<Vec2> starts;
+  for (int i = 0; i < 9; ++i) starts.push_back(Vec2(50 + 6.0 * (i % 3), 50 + 6.0 * (i / 3)));
+  MiniSwarm s(params(9, 3, Method::Hungarian), starts,
+              {{101, Vec2(70, 75)}, {102, Vec2(40, 90)}, {103, Vec2(190, 190)}});
+  s.hidden = {103};
+  s.step();
+  s.step();
+  std::map<int, int> per_target;
+  for (int id : s.ids) {
+    ++per_target[s.out[id].claim.target_id];
+    if (s.out[id].claim.target_id == -1)
+      EXPECT_GT(s.out[id].terms.attraction.norm(), 0.0) << "uav " << id << " has no search goal";
+  }
+  EXPECT_EQ(per_target[101], 3);
+  EXPECT_EQ(per_target[102], 3);
+  EXPECT_EQ(per_target[-1], 3);
+  // Once it is sensed, every pursuer has a slot again.
+  s.hidden.clear();
+  s.step();
+  s.step();
+  per_target.clear();
+  for (int id : s.ids) ++per_target[s.out[id].claim.target_id];
+  EXPECT_EQ(per_target[-1], 0);
+  EXPECT_EQ(per_target[103], 3);
 }
 
 // ---------------------------------------------------------------------------

@@ -2,6 +2,7 @@
 // truth) and method auction: on random instances with capacities the
 // synchronous auction settles within its round bound and is within
 // n * epsilon of the exact optimum (Bertsekas); its result is conflict-free.
+#include <map>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,6 +48,30 @@ Instance random_instance(uint64_t seed, int n, int m) {
     in.pursuers.push_back(p);
   }
   return in;
+}
+
+TEST(SlotProblem, SearchReserveLeavesOnlySparePursuersWithoutASlot) {
+  // 9 pursuers, 2 known targets, k = 3: 3 spare. A reserve of 3 leaves 6
+  // slots; a larger one is clamped to the spare pursuers; with 3 known
+  // targets there is none to spare.
+  const Instance two = random_instance(11, 9, 2);
+  const AllocationParams ap = still_params();
+  EXPECT_EQ(build_slot_problem(two.pursuers, two.targets, 0, 0.1, ap, kArena).slots.size(), 9u);
+  EXPECT_EQ(build_slot_problem(two.pursuers, two.targets, 0, 0.1, ap, kArena, 3).slots.size(), 6u);
+  EXPECT_EQ(build_slot_problem(two.pursuers, two.targets, 0, 0.1, ap, kArena, 9).slots.size(), 6u);
+  const Instance three = random_instance(12, 9, 3);
+  EXPECT_EQ(build_slot_problem(three.pursuers, three.targets, 0, 0.1, ap, kArena, 3).slots.size(), 9u);
+  // The exact assignment leaves exactly the reserve unassigned, each known
+  // target with its k pursuers.
+  const Allocation a = allocate_hungarian(two.pursuers, two.targets, 0, 0.1, ap, kArena, {}, 3);
+  int free = 0;
+  std::map<int, int> per_target;
+  for (const auto& x : a.assignments) {
+    if (x.cluster < 0) ++free; else ++per_target[x.target_id];
+  }
+  EXPECT_EQ(free, 3);
+  EXPECT_EQ(per_target[101], 3);
+  EXPECT_EQ(per_target[102], 3);
 }
 
 double optimum(const SlotProblem& pr) {

@@ -87,6 +87,7 @@ class AgentCore {
   std::vector<Claim::SlotCost> candidates_;        // explain: its cost row of the last allocation
   uint32_t conflicts_resolved_ = 0;                // of the last allocation
   Vec2 frame_position_{0, 0};                       // own position at this tick
+  int search_reserve_ = 0;                          // pursuers held back to search (step 3)
 };
 
 /// The conflict rule (DESIGN.md step 5, docs/design-notes.md): among the

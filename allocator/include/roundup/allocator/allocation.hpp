@@ -115,10 +115,14 @@ struct SlotProblem {
 /// Clusters (15)-(16), capacities (25), slots on a ring around each
 /// cluster's centre predicted lookahead seconds ahead, and the costs (23):
 /// distance to the slot plus `hysteresis` metres for leaving the previous
-/// target.
+/// target. `search_reserve` pursuers (at most those beyond k per known
+/// target) get no slot, so that the assignment leaves the ones it needs
+/// least free to search for targets nobody has seen (ours; see
+/// AgentCore::step). Capacities then sum to n - reserve.
 SlotProblem build_slot_problem(const std::vector<PursuerState>& pursuers,
                                const std::vector<TargetTrack>& targets, int64_t now_tick,
-                               double dt, const AllocationParams& ap, const ArenaParams& arena);
+                               double dt, const AllocationParams& ap, const ArenaParams& arena,
+                               int search_reserve = 0);
 
 /// The allocation that gives row i of `problem` the column column_of_row[i]
 /// (-1 = unassigned). Each assignment's target is its cluster's member
@@ -140,7 +144,7 @@ struct Pin {
 Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
                               const std::vector<TargetTrack>& targets, int64_t now_tick,
                               double dt, const AllocationParams& ap, const ArenaParams& arena,
-                              const std::vector<Pin>& pins = {});
+                              const std::vector<Pin>& pins = {}, int search_reserve = 0);
 
 /// Cost of an allocation given as (pursuer id, cluster key, slot) triples on
 /// `truth` (the oracle's problem): the sum of truth.cost over the triples.

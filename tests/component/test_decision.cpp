@@ -421,8 +421,9 @@ TEST(DecisionSearch, SparePursuersSearchForATargetNobodySenses) {
   std::map<int, int> per_target;
   for (int id : s.ids) {
     ++per_target[s.out[id].claim.target_id];
-    if (s.out[id].claim.target_id == -1)
+    if (s.out[id].claim.target_id == -1) {
       EXPECT_GT(s.out[id].terms.attraction.norm(), 0.0) << "uav " << id << " has no search goal";
+    }
   }
   EXPECT_EQ(per_target[101], 3);
   EXPECT_EQ(per_target[102], 3);

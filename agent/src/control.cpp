@@ -382,7 +382,8 @@ bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavP
 // margin never closes in further. Returns the worst slack, m (>= 0: the
 // command obeys the rule).
 //
-// `floor >= 0` relaxes the rule for sensed UAVs and targets: the gap may
+// `static_floor >= 0` does the same for static obstacles (the escape rule
+// of safety_filter). `floor >= 0` relaxes the rule for sensed UAVs and targets: the gap may
 // shrink, but not below `floor`. The filter uses it only when the strict rule
 // leaves no moving command at all (`floor` = 0.9 of the margin, and only
 // while the law asks for more than hover_below): two hovering unicycles a couple of metres
@@ -393,9 +394,10 @@ bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavP
 // a gap below `floor` can shrink by at most one step of the other per tick
 // and then only grow.
 constexpr double kDeadlockFloor = 0.9;  // of the safety margin, see safety_filter
+constexpr double kEscapeBelow = 0.75;   // of the safety margin, see safety_filter
 
 double step_slack(const ControlInput& in, double v, const ControlParams& cp, const UavParams& up,
-                  const ArenaParams& arena, double floor = -1.0) {
+                  const ArenaParams& arena, double floor = -1.0, double static_floor = -1.0) {
   const double dt = in.step_dt;
   const Vec2 step = v * dt * Vec2(std::cos(in.heading), std::sin(in.heading));
   // The own position is known to ~1 m only, so near a wall we cannot tell
@@ -435,7 +437,8 @@ double step_slack(const ControlInput& in, double v, const ControlParams& cp, con
     if (gap0 >= cp.safety_margin + up.v_max * dt) continue;
     for (const Vec2& x : xs) {
       const double gap1 = (x - o.position).norm() - o.radius - up.radius;
-      worst = std::min(worst, gap1 - std::min(gap0, cp.safety_margin));
+      const double need = std::min(gap0, cp.safety_margin);
+      worst = std::min(worst, gap1 - (static_floor >= 0.0 ? std::min(need, static_floor) : need));
     }
   }
   return worst;
@@ -488,13 +491,34 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     // 0.06 / 0.44 / 0.88 / 0.77 m, a UAV-target collision with 0.5 and 0.75.
     if (!moving_ok) floor = kDeadlockFloor * cp.safety_margin;
   }
+  // Escape (ours): hovering here is itself unsafe (a dynamic obstacle will
+  // come within kEscapeBelow of the margin over the hover horizon, or a
+  // neighbour may) and no moving command obeys the one-step rule, typically
+  // a UAV stopped nose-first before a static obstacle with a moving one
+  // coming from behind: it used to wait there to be hit (most of the
+  // collisions left). The rule is then relaxed to gap floors of a quarter
+  // of the margin for static obstacles and half of it for neighbours, so it
+  // can creep away along the obstacle. 12 scenarios x 100 seeds (seeds 1-100
+  // / 1001-1100), successes and runs with a collision: without 1106 / 1104,
+  // 16 / 16; below 0.25 of the margin 1117 / 1110, 6 / 3; 0.5: 1126 / 1123,
+  // 8 / 6; 0.75: 1138 / 1133, 9 / 3; 1.0: 1141 / 1137, 9 / 8.
+  double static_floor = -1.0;
+  if (cp.unstick && clearance(0.0, 0.0) < kEscapeBelow * cp.safety_margin) {
+    bool moving_ok = false;
+    for (int iv = 1; iv <= 4 && !moving_ok; ++iv)
+      moving_ok = step_slack(in, up.v_max * iv / 4.0, cp, up, arena, floor) >= kSlackTol;
+    if (!moving_ok) {
+      floor = std::min(floor < 0 ? kDeadlockFloor * cp.safety_margin : floor, 0.5 * cp.safety_margin);
+      static_floor = 0.25 * cp.safety_margin;
+    }
+  }
   for (int iv = 0; iv <= 4; ++iv) {
     const double v = up.v_max * iv / 4.0;
     const double w_max = up.r_min > 0 ? v / up.r_min : 0.0;
     // The one-step rule depends on v only (the world moves along the
     // pre-step heading). Commands that break it are not candidates; if all
     // do, the one that breaks it least is used.
-    const double slack = step_slack(in, v, cp, up, arena, floor);
+    const double slack = step_slack(in, v, cp, up, arena, floor, static_floor);
     if (slack < kSlackTol) {
       if (slack > least_bad_slack) {
         least_bad_slack = slack;

@@ -518,7 +518,7 @@ std::vector<Field> make_fields() {
       field(control, "obstacle_unsure", &C::obstacle_unsure, non_negative(), "m/s",
             "how far a dynamic obstacle may deviate from its sensed velocity within the roll-out"),
       field(control, "unstick", &C::unstick, "",
-            "when only hovering keeps the full margin (or obeys the one-step rule) but the law wants to move, move within a quarter of the margin (or let a neighbour gap shrink to 0.9 of it)"),
+            "when only hovering keeps the full margin (or obeys the one-step rule) but the law wants to move, move within a quarter of the margin (or let a neighbour gap shrink to 0.9 of it); when hovering itself is unsafe, let gaps shrink to a quarter (static obstacles) / half (neighbours) of the margin to escape"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),
       field(allocation, "r_form", &A::r_form, positive(), "m",

@@ -671,5 +671,31 @@ TEST(SafetyFilter, TwoHoveringNeighboursNoseToNoseCanLeave) {
   EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
 }
 
+TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
+  // Nose-first 1.5 m (surface gap) before a static obstacle, hovering, with a
+  // dynamic one coming from behind at 1 m/s: every forward step closes in on
+  // the static obstacle, so the strict one-step rule left only hovering, and
+  // the UAV waited to be hit (seen in dispersed-mixed seed 6). With hovering
+  // unsafe the rule is relaxed to a quarter of the margin for static
+  // obstacles: it creeps away.
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.heading = 0.0;
+  in.step_dt = 0.1;
+  const ObstacleView wall_ahead{Vec2(100 + 1 + 1.5 + 10, 100), Vec2(0, 0), 10.0};
+  in.obstacles = {wall_ahead, ObstacleView{Vec2(100 - 1 - 1.5 - 5, 100), Vec2(1, 0), 5.0}};
+  const Vec2 desired(0, 10);
+  const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
+  const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
+  EXPECT_GT(c.v, 0.0);
+  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  EXPECT_GE((next - wall_ahead.position).norm() - wall_ahead.radius - up.radius, 0.25 * cp.safety_margin - 1e-9);
+  cp.unstick = false;  // the old behaviour: it hovers
+  EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
+}
+
 }  // namespace
 }  // namespace roundup::agent

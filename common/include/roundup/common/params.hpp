@@ -152,7 +152,8 @@ struct ControlParams {
   /// when hovering is the only command keeping the full margin but the law
   /// wants to move, take the best moving one keeping a quarter of it; when
   /// no moving command obeys the one-step rule, relax it to a gap floor of
-  /// 0.9 of the margin (control.cpp, safety_filter)
+  /// 0.9 of the margin; when hovering itself is unsafe, to a quarter (static
+  /// obstacles) and half (neighbours) of it (control.cpp, safety_filter)
   bool unstick = true;
 };
 

@@ -132,7 +132,11 @@ std::string markdown_table(const std::vector<RunRow>& rows) {
     auto it = index.find(key);
     if (it == index.end()) {
       it = index.emplace(key, groups.size()).first;
-      groups.push_back(Group{r.scenario, r.variant, r.method});
+      Group g;
+      g.scenario = r.scenario;
+      g.variant = r.variant;
+      g.method = r.method;
+      groups.push_back(std::move(g));
     }
     Group& g = groups[it->second];
     ++g.n;

@@ -147,7 +147,9 @@ TEST(SimRunner, FiguresHaveEveryUavObstacleAndCapture) {
   const double end = j.at("sim_time").get<double>();
   char first_label[32];
   std::snprintf(first_label, sizeof first_label, "t = %.1f s", std::round(end / 5 * 10) / 10);
-  if (end < 30) EXPECT_NE(snaps.find(first_label), std::string::npos) << "fifths of a " << end << " s run";
+  if (end < 30) {
+    EXPECT_NE(snaps.find(first_label), std::string::npos) << "fifths of a " << end << " s run";
+  }
 }
 
 TEST(SimRunner, TwoRunsAreIdentical) {

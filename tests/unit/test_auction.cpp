@@ -122,7 +122,9 @@ TEST(SlotProblem, HungarianIsTheOptimumOfItsProblem) {
     const SlotProblem pr = build_slot_problem(in.pursuers, in.targets, 0, 0.1, ap, kArena);
     const Allocation a = allocate_hungarian(in.pursuers, in.targets, 0, 0.1, ap, kArena);
     EXPECT_NEAR(a.total_cost, optimum(pr), 1e-9) << seed;
-    if (pr.cost.rows() <= 8) EXPECT_NEAR(a.total_cost, brute_force_min_cost(pr.cost), 1e-9) << seed;
+    if (pr.cost.rows() <= 8) {
+      EXPECT_NEAR(a.total_cost, brute_force_min_cost(pr.cost), 1e-9) << seed;
+    }
   }
 }
 

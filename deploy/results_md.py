@@ -98,11 +98,15 @@ def main():
       "so the comparison flatters it.")
     w(f"- hungarian overall: {kh} of {nh} runs succeed; {coll_h} runs end in a collision (all with obstacles; "
       "see below).")
-    bad = [(s, k, n) for s, k, n in
+    def collided(s):
+        return sum(1 for r in h if r["scenario"] == s and int(r["collisions"]) > 0)
+    bad = [(s, k, n, collided(s)) for s, k, n in
            ((s, *rate([r for r in h if r["scenario"] == s])[:2]) for s in dict.fromkeys(r["scenario"] for r in h))
-           if k < 0.95 * n]
+           if k < 0.95 * n or collided(s) > 0]
     w(f"- Our own bar is higher than the paper's: >= 95 % in every scenario with zero collisions. It is met in "
-      f"{12 - len(bad)} of 12 scenarios; not in " + ", ".join(f"{s} ({100 * k / n:.0f} %)" for s, k, n in bad) + ".")
+      f"{12 - len(bad)} of 12 scenarios; not in " +
+      ", ".join(f"{s} ({100 * k / n:.0f} %" + (f", {c} run{'s' if c > 1 else ''} with a collision)" if c else ")") for s, k, n, c in bad) +
+      ".")
     sm = collections.defaultdict(list)
     for r in smooth_rows:
         sm[(r["variant"], r["method"])].append(r)
@@ -116,18 +120,25 @@ def main():
     w("")
     w("Why we differ from the paper, as far as we know (details in docs/design-notes.md):")
     w("")
-    w("- **Dispersed escape is our hardest mode, not a solved one.** The rule asks for all three rings to "
-      "hold at the same time; each target flees on its own and keeps pushing at its ring, and a capture that "
-      "holds for a few seconds is often lost again (`capture_lost` in events.ndjson). The paper's targets "
-      "may be easier to pin; ours also use the safety layer, so they never ram a pursuer and slip through a "
-      "gap instead. Slower targets do not help much (robustness rows), which points at the ring geometry "
-      "(pursuers bunching on one side of a running target) rather than at speed.")
+    w("- **Dispersed escape among obstacles is our hardest case.** The rule asks for all three rings to "
+      "hold at the same time, and each target flees on its own. What the failed runs showed, and what we "
+      "changed (docs/design-notes.md, each with its 1200-run measurement): a target nobody had sensed (60 m "
+      "range) while the spare pursuers piled onto the known ones (now k pursuers per unseen live target "
+      "search); pairs of hovering pursuers that could never move again, each nose a little towards the "
+      "other (the one-step rule now relaxes to a gap floor); Chang's rotational field too weak next to "
+      "the obstacle repulsion to lead a pursuer round an obstacle (it now scales with the repulsion); and "
+      "pursuers stopped nose-first before a static obstacle while a moving one came (the escape rule). "
+      "What is left: pursuers that hover for tens of seconds inside an obstacle's margin far from their "
+      "slot (a local minimum between obstacles that every safe turn leaves), and captures lost again "
+      "near walls. The paper does not say how its pursuers leave such minima or whether its targets "
+      "use a safety layer; ours do, so they never ram a pursuer and slip through a gap instead.")
     w("- **The traditional method is not as hopeless as the paper says** on formation escape (the three "
       "targets stay within R_form of each other, so 'nearest target' spreads the pursuers reasonably); it "
       "fails as the paper says on dispersed escape.")
-    w("- **Collisions come from dynamic obstacles** (they redraw their velocity every 2 s at up to ~3 m/s): a "
-      "unicycle that hovers cannot turn, and one squeezed between a static and a moving obstacle can lose the "
-      "race. The safety layer's hover and obstacle-uncertainty rules halved them; they are not zero.")
+    w("- **Collisions come from dynamic obstacles on the mixed maps** (they redraw their velocity every 2 s): "
+      "a unicycle that hovers cannot turn, and one squeezed between a static and a moving obstacle can lose "
+      "the race. The safety layer's hover, obstacle-uncertainty and escape rules took them from 41 to under "
+      "10 runs in 1200; they are not zero.")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

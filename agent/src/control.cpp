@@ -382,17 +382,17 @@ bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavP
 // margin never closes in further. Returns the worst slack, m (>= 0: the
 // command obeys the rule).
 //
-// `static_floor >= 0` does the same for static obstacles (the escape rule
-// of safety_filter). `floor >= 0` relaxes the rule for sensed UAVs and targets: the gap may
-// shrink, but not below `floor`. The filter uses it only when the strict rule
-// leaves no moving command at all (`floor` = 0.9 of the margin, and only
-// while the law asks for more than hover_below): two hovering unicycles a couple of metres
-// apart, each with its nose slightly towards the other, can otherwise never
-// move again (neither can turn without a step that closes in a little; seen
-// as pairs hovering for the rest of the run, 40 m from their slots). With
-// every UAV obeying the relaxed rule against the others' current positions,
-// a gap below `floor` can shrink by at most one step of the other per tick
-// and then only grow.
+// `floor >= 0` relaxes the rule for sensed UAVs and targets: the gap may
+// shrink, but not below `floor`. The filter uses it only when the strict
+// rule leaves no moving command at all (`floor` = 0.9 of the margin, while
+// the law asks for more than hover_below): two hovering unicycles a couple
+// of metres apart, each with its nose slightly towards the other, can
+// otherwise never move again (neither can turn without a step that closes
+// in a little; seen as pairs hovering for the rest of the run, 40 m from
+// their slots). With every UAV obeying the relaxed rule against the others'
+// current positions, a gap below `floor` can shrink by at most one step of
+// the other per tick and then only grow. `static_floor >= 0` relaxes the
+// rule for static obstacles the same way (the escape rule of safety_filter).
 constexpr double kDeadlockFloor = 0.9;  // of the safety margin, see safety_filter
 constexpr double kEscapeBelow = 0.75;   // of the safety margin, see safety_filter
 
@@ -478,18 +478,21 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   double best_cost = INFINITY, relaxed_cost = INFINITY, safest_clear = -INFINITY, relaxed_moving_cost = INFINITY;
   int first_tier_moving = 0;
   double least_bad_slack = -INFINITY;
+  // Whether some moving command obeys the one-step rule with these floors.
+  const auto moving_obeys = [&](double uav_floor, double obstacle_floor) {
+    for (int iv = 1; iv <= 4; ++iv)
+      if (step_slack(in, up.v_max * iv / 4.0, cp, up, arena, uav_floor, obstacle_floor) >= kSlackTol) return true;
+    return false;
+  };
   // Deadlock between hovering neighbours (see step_slack): if the law wants
   // to move and no moving command obeys the strict rule, relax it to a gap
-  // floor of half the margin.
+  // floor of kDeadlockFloor of the margin.
   double floor = -1.0;
-  if (cp.unstick && desired.norm() > cp.hover_below) {
-    bool moving_ok = false;
-    for (int iv = 1; iv <= 4 && !moving_ok; ++iv)
-      moving_ok = step_slack(in, up.v_max * iv / 4.0, cp, up, arena) >= kSlackTol;
+  if (cp.unstick && desired.norm() > cp.hover_below && !moving_obeys(-1.0, -1.0)) {
     // 0.9 of the margin: tried 0.5 / 0.75 / 0.9 / 1.0 on the 12 scenarios x
     // 100 seeds: 1057 / 1056 / 1059 / 1053 successes, smallest UAV-UAV gap
     // 0.06 / 0.44 / 0.88 / 0.77 m, a UAV-target collision with 0.5 and 0.75.
-    if (!moving_ok) floor = kDeadlockFloor * cp.safety_margin;
+    floor = kDeadlockFloor * cp.safety_margin;
   }
   // Escape (ours): hovering here is itself unsafe (a dynamic obstacle will
   // come within kEscapeBelow of the margin over the hover horizon, or a
@@ -503,14 +506,9 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // 16 / 16; below 0.25 of the margin 1117 / 1110, 6 / 3; 0.5: 1126 / 1123,
   // 8 / 6; 0.75: 1138 / 1133, 9 / 3; 1.0: 1141 / 1137, 9 / 8.
   double static_floor = -1.0;
-  if (cp.unstick && clearance(0.0, 0.0) < kEscapeBelow * cp.safety_margin) {
-    bool moving_ok = false;
-    for (int iv = 1; iv <= 4 && !moving_ok; ++iv)
-      moving_ok = step_slack(in, up.v_max * iv / 4.0, cp, up, arena, floor) >= kSlackTol;
-    if (!moving_ok) {
-      floor = std::min(floor < 0 ? kDeadlockFloor * cp.safety_margin : floor, 0.5 * cp.safety_margin);
-      static_floor = 0.25 * cp.safety_margin;
-    }
+  if (cp.unstick && clearance(0.0, 0.0) < kEscapeBelow * cp.safety_margin && !moving_obeys(floor, -1.0)) {
+    floor = 0.5 * cp.safety_margin;
+    static_floor = 0.25 * cp.safety_margin;
   }
   for (int iv = 0; iv <= 4; ++iv) {
     const double v = up.v_max * iv / 4.0;

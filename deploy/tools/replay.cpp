@@ -161,18 +161,31 @@ int run_replay(const ReplayOptions& opt, const std::atomic<bool>& stop) {
   std::map<dds::TopicKind, std::pair<fdds::DataWriter*, fdds::TypeSupport>> writers;
   for (const auto& e : entries)
     if (!writers.count(e.kind)) writers[e.kind] = {node.writer(e.kind), dds::make_type_support(e.kind)};
+  // A recorded sample, deserialized (nullptr if it does not deserialize;
+  // the caller deletes it), and the writer it goes out on: sensor frames go
+  // into their UAV's partition, as the world writes them.
+  const auto deserialized = [](const auto& e, fdds::TypeSupport& ts) -> void* {
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(e.cdr.size()));
+    std::copy(e.cdr.begin(), e.cdr.end(), payload.data);
+    payload.length = static_cast<uint32_t>(e.cdr.size());
+    void* sample = ts.create_data();
+    if (ts->deserialize(&payload, sample)) return sample;
+    ts.delete_data(sample);
+    return nullptr;
+  };
+  const auto writer_for = [&](dds::TopicKind k, const void* sample) {
+    return dds::partitioned(k) ? node.writer(k, static_cast<const msg::SensorFrame*>(sample)->uav_id())
+                               : writers[k].first;
+  };
   // The writers of partitioned topics (one per UAV) exist before the
   // delay too, so that readers have matched them by the first sample.
   for (const auto& e : entries) {
     if (!dds::partitioned(e.kind)) continue;
     auto& ts = writers[e.kind].second;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(e.cdr.size()));
-    std::copy(e.cdr.begin(), e.cdr.end(), payload.data);
-    payload.length = static_cast<uint32_t>(e.cdr.size());
-    void* sample = ts.create_data();
-    if (ts->deserialize(&payload, sample))
-      node.writer(e.kind, static_cast<const msg::SensorFrame*>(sample)->uav_id());
-    ts.delete_data(sample);
+    if (void* sample = deserialized(e, ts)) {
+      writer_for(e.kind, sample);
+      ts.delete_data(sample);
+    }
   }
   spdlog::info("replaying {} samples of {} topics onto domain {} at rate {}", entries.size(), writers.size(),
                opt.domain, opt.rate);
@@ -189,22 +202,15 @@ int run_replay(const ReplayOptions& opt, const std::atomic<bool>& stop) {
         std::this_thread::sleep_for(std::min<steady::duration>(due - steady::now(), std::chrono::milliseconds(50)));
       if (stop.load()) break;
     }
-    auto& [w, ts] = writers[e.kind];
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(e.cdr.size()));
-    std::copy(e.cdr.begin(), e.cdr.end(), payload.data);
-    payload.length = static_cast<uint32_t>(e.cdr.size());
-    void* sample = ts.create_data();
-    const bool ok = ts->deserialize(&payload, sample);
-    if (ok) {
-      // Sensor frames go into their UAV's partition, as the world writes them.
-      if (dds::partitioned(e.kind))
-        node.writer(e.kind, static_cast<const msg::SensorFrame*>(sample)->uav_id())->write(sample);
-      else
-        w->write(sample);
-      ++written;
+    auto& ts = writers[e.kind].second;
+    void* sample = deserialized(e, ts);
+    if (!sample) {
+      spdlog::warn("a sample of {} does not deserialize; skipped", dds::topic_name(e.kind));
+      continue;
     }
+    writer_for(e.kind, sample)->write(sample);
+    ++written;
     ts.delete_data(sample);
-    if (!ok) spdlog::warn("a sample of {} does not deserialize; skipped", dds::topic_name(e.kind));
   }
   const double took = std::chrono::duration<double>(steady::now() - t0).count();
   // Let reliable readers fetch the tail before the writers go away.

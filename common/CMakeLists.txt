@@ -11,10 +11,11 @@ roundup_warnings(roundup_common)
 
 add_library(roundup_dds STATIC
   src/dds_node.cpp
+  src/fastdds_fixes.cpp
   src/dds_convert.cpp
   src/logging.cpp
   src/process.cpp
   src/session.cpp)
 target_include_directories(roundup_dds PUBLIC include)
-target_link_libraries(roundup_dds PUBLIC roundup_common roundup_idl spdlog::spdlog Threads::Threads)
+target_link_libraries(roundup_dds PUBLIC roundup_common roundup_idl spdlog::spdlog Threads::Threads ${CMAKE_DL_LIBS})
 roundup_warnings(roundup_dds)

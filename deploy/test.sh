@@ -12,13 +12,7 @@ if (($#)); then
   ctest --output-on-failure --timeout 600 "$@"
   exit
 fi
-ctest --output-on-failure --timeout 600 -LE faults
-# The failure-injection tests kill processes with SIGKILL. Fast DDS 2.9.1
-# (Debian's build keeps its assertions) can then abort a surviving process on
-# an assertion in PDP::check_remote_participant_liveliness, an upstream race
-# on a dropped peer's lease timer: seen in about 1 kill run in 25
-# (docs/design-notes.md "Failures and recovery"). A failing case runs once more.
-ctest --output-on-failure --timeout 600 -L faults --repeat until-pass:2
+ctest --output-on-failure --timeout 600
 if [[ "${ROUNDUP_SKIP_FUZZ:-0}" != 1 ]]; then
   bash ../tests/fuzz/run.sh
 fi

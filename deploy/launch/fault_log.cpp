@@ -62,8 +62,7 @@ const json* find_event(const std::vector<json>& events, const std::string& kind,
 }  // namespace
 
 void FaultLog::write(const std::string& out_dir, const std::vector<Fault>& planned,
-                     const std::vector<ChildExit>& exits, bool world_killed, std::size_t n_injected,
-                     int teardown_aborts) const {
+                     const std::vector<ChildExit>& exits, bool world_killed, std::size_t n_injected) const {
   const double dt = p_.time.dt;
   const fs::path events_path = fs::path(out_dir) / "events.ndjson";
   const fs::path summary_path = fs::path(out_dir) / "summary.json";
@@ -216,7 +215,6 @@ void FaultLog::write(const std::string& out_dir, const std::vector<Fault>& plann
               {"max_detection_wall_s", max_detect_wall >= 0 ? json(r3(max_detect_wall)) : json(nullptr)},
               {"max_detection_latency_s", max_detect_sim >= 0 ? json(r3(max_detect_sim)) : json(nullptr)},
               {"max_realloc_ticks", max_realloc >= 0 ? json(max_realloc) : json(nullptr)}};
-  fs_sum["fastdds_teardown_aborts"] = teardown_aborts;
   fs_sum["uavs_lost"] = summary.contains("uavs_lost") ? summary["uavs_lost"].size() : 0;
   summary["fault_summary"] = fs_sum;
 

@@ -55,7 +55,7 @@ class FaultLog {
   /// Merge the record into OUT/summary.json and OUT/events.ndjson (creating
   /// a summary if the world, killed, wrote none).
   void write(const std::string& out_dir, const std::vector<Fault>& planned, const std::vector<ChildExit>& exits,
-             bool world_killed, std::size_t n_injected, int teardown_aborts) const;
+             bool world_killed, std::size_t n_injected) const;
 
  private:
   struct ClaimRec {

@@ -105,19 +105,6 @@ bool reap(Child& c, bool block) {
   return true;
 }
 
-// Fast DDS 2.9.1 can abort a process while it deletes its participant after
-// a peer was dropped (an assertion on a recycled proxy's lease timer in
-// PDP::check_remote_participant_liveliness, an upstream race). A process
-// that did its whole part (it logged the end of the run) and then aborted
-// there is reported, not counted as a crash.
-bool teardown_abort(const Child& c) {
-  if (c.signal != SIGABRT) return false;
-  std::ifstream in(c.log);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return text.find("the world ended the run") != std::string::npos &&
-         text.find("check_remote_participant_liveliness") != std::string::npos;
-}
-
 std::string describe_exit(const Child& c) {
   if (c.signal) return std::string("killed by signal ") + strsignal(c.signal);
   return "exit code " + std::to_string(c.exit_code);
@@ -417,7 +404,6 @@ int launch(const LaunchOptions& opt) {
   FaultLog flog(p);
   std::size_t next_fault = 0;
   int64_t tick_seen = -1;
-  int teardown_aborts = 0;
   const auto find_child = [&](const std::string& name) -> Child* {
     for (auto it = children.rbegin(); it != children.rend(); ++it)
       if (it->name == name && !it->replaced) return &*it;
@@ -500,12 +486,7 @@ int launch(const LaunchOptions& opt) {
         // A killed process's port files, so that a restart (which may get
         // the same participant id and port) does not open a dead port.
         if (c.injected && c.signal == SIGKILL) clean_shm(opt.domain, false);
-        if (i != world_i && teardown_abort(c)) {
-          ++teardown_aborts;
-          std::cerr << (tty ? "\n" : "") << "roundup-launch: warning: " << c.name << " (pid " << c.pid
-                    << ") aborted in Fast DDS's participant teardown after the run ended (known Fast DDS "
-                    << "2.9.1 race, PDP::check_remote_participant_liveliness); not counted as a crash\n";
-        } else if (i != world_i && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0)) {
+        if (i != world_i && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0)) {
           crashed = true;
           std::cerr << (tty ? "\n" : "") << "roundup-launch: " << c.name << " (pid " << c.pid << ") "
                     << describe_exit(c) << " during the run; its log " << c.log << " ends with:\n"
@@ -535,15 +516,7 @@ int launch(const LaunchOptions& opt) {
   for (bool any = true; any && steady::now() < until;) {
     any = false;
     for (auto& c : children) {
-      if (reap(c, false)) {
-        flog.exited(c.name, c.pid, steady::now());
-        if (teardown_abort(c)) {
-          ++teardown_aborts;
-          std::cerr << "roundup-launch: warning: " << c.name << " (pid " << c.pid
-                    << ") aborted in Fast DDS's participant teardown after the run ended (known Fast DDS "
-                    << "2.9.1 race, PDP::check_remote_participant_liveliness); not counted as a crash\n";
-        }
-      }
+      if (reap(c, false)) flog.exited(c.name, c.pid, steady::now());
       any = any || c.running;
     }
     if (any) usleep(20000);
@@ -570,7 +543,6 @@ int launch(const LaunchOptions& opt) {
   // 5. Outcome.
   for (auto& c : children)
     if (&c != &world && !c.stopped_by_us && !c.injected && (c.signal || c.exit_code != 0) && !crashed &&
-        !teardown_abort(c) &&
         !(world_injected && c.exit_code == kExitPeerLost)) {
       crashed = true;
       std::cerr << "roundup-launch: " << c.name << " " << describe_exit(c) << "; see " << c.log << "\n"
@@ -594,7 +566,7 @@ int launch(const LaunchOptions& opt) {
     std::vector<ChildExit> exits;
     for (const auto& c : children)
       exits.push_back(ChildExit{c.name, c.pid, c.running, c.exit_code, c.signal, c.injected, c.replaced});
-    flog.write(out_dir, faults, exits, world_injected, next_fault, teardown_aborts);
+    flog.write(out_dir, faults, exits, world_injected, next_fault);
   }
 
   const fs::path summary_path = fs::path(out_dir) / "summary.json";

@@ -1,0 +1,14 @@
+#pragma once
+
+// Fixes for bugs of the Fast DDS release the project builds against (Debian
+// 12's 2.9.1), applied inside every process that links roundup_dds.
+
+namespace roundup::dds {
+
+/// True when this process's Fast DDS calls the project's race-free
+/// replacement of PDP::check_remote_participant_liveliness (see
+/// fastdds_fixes.cpp) instead of the library's own. Node checks it at
+/// start-up and warns if the fix is not in effect.
+bool lease_check_fix_active();
+
+}  // namespace roundup::dds

@@ -395,6 +395,7 @@ bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavP
 // rule for static obstacles the same way (the escape rule of safety_filter).
 constexpr double kDeadlockFloor = 0.9;  // of the safety margin, see safety_filter
 constexpr double kEscapeBelow = 0.75;   // of the safety margin, see safety_filter
+constexpr double kHeadingGuard = 2.0;   // sigmas of theta_dis, see step_slack
 
 double step_slack(const ControlInput& in, double v, const ControlParams& cp, const UavParams& up,
                   const ArenaParams& arena, double floor = -1.0, double static_floor = -1.0) {
@@ -412,7 +413,22 @@ double step_slack(const ControlInput& in, double v, const ControlParams& cp, con
   if ((in.position.y() < kWallSlop && slide.y() < 0) ||
       (in.position.y() > arena.height - kWallSlop && slide.y() > 0))
     slide.y() = 0;
+  // The world turns this step by theta_dis ~ N(0, heading_sigma) of (2):
+  // near a static obstacle the rule holds for the step turned by
+  // kHeadingGuard sigma either way too (ours). A UAV could otherwise keep a
+  // perceived gap of centimetres step after step while the perturbation
+  // walks it into the obstacle (dispersed-mixed seed 2: 3 s at 0.04 m, then
+  // a hit). 12 scenarios x 100 seeds, successes and runs with a collision
+  // (static-obstacle hits), seeds 1-100 / 1001-1100: without 1138 (9, 3) /
+  // 1133 (3, 1); 2 sigma 1140 (7, 1) / 1136 (4, 1); 3 sigma 1134 (7) on
+  // seeds 1-100. A small gain, kept because the rule should hold for the
+  // motion the world will actually make.
+  const double dth = kHeadingGuard * in.heading_sigma;
+  const Vec2 turned_l = v * dt * Vec2(std::cos(in.heading + dth), std::sin(in.heading + dth));
+  const Vec2 turned_r = v * dt * Vec2(std::cos(in.heading - dth), std::sin(in.heading - dth));
   const Vec2 xs[2] = {in.position + step, in.position + slide};
+  const Vec2 xs_static[4] = {in.position + step, in.position + slide, in.position + turned_l,
+                             in.position + turned_r};
   // keep: the safety margin plus one full-speed step (tried: two steps kept
   // pursuers too far apart, 106/144 vs 109/144 succeeded).
   const double keep = cp.safety_margin + up.v_max * dt;
@@ -435,7 +451,7 @@ double step_slack(const ControlInput& in, double v, const ControlParams& cp, con
     if (o.velocity.squaredNorm() > 0) continue;
     const double gap0 = (in.position - o.position).norm() - o.radius - up.radius;
     if (gap0 >= cp.safety_margin + up.v_max * dt) continue;
-    for (const Vec2& x : xs) {
+    for (const Vec2& x : xs_static) {
       const double gap1 = (x - o.position).norm() - o.radius - up.radius;
       const double need = std::min(gap0, cp.safety_margin);
       worst = std::min(worst, gap1 - (static_floor >= 0.0 ? std::min(need, static_floor) : need));

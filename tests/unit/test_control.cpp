@@ -697,5 +697,42 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
   EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
 }
 
+TEST(SafetyFilter, StepRuleHoldsForTheWorldsHeadingPerturbation) {
+  // 0.4 m from a static obstacle (below the escape rule's floor, a quarter
+  // of the margin), flying along its tangent: the nominal step keeps the gap,
+  // but the world turns every step by theta_dis ~ N(0, 3 deg) of (2), and a
+  // step turned 6 deg towards the obstacle closes in (seen in dispersed-mixed
+  // seed 2: a UAV sat 0.04 m from an obstacle, then hit it). With
+  // heading_sigma the chosen command keeps the gap for steps turned by 2
+  // sigma either way.
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.heading = 0.0;
+  in.step_dt = 0.1;
+  const double gap0 = 0.4;
+  const ObstacleView below{Vec2(100, 100 - up.radius - gap0 - 10.0), Vec2(0, 0), 10.0};
+  in.obstacles = {below};
+  const Vec2 desired(10, 0);
+  const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
+  const auto gap_after = [&](double v, double turn) {
+    const Vec2 x = in.position + v * in.step_dt * Vec2(std::cos(in.heading + turn), std::sin(in.heading + turn));
+    return (x - below.position).norm() - below.radius - up.radius;
+  };
+  const double dth = 2.0 * 3.0 * kPi / 180.0;
+  // Without the perturbation in the rule: it flies on, and its step turned
+  // by 2 sigma towards the obstacle would close in.
+  in.heading_sigma = 0.0;
+  const UnicycleCommand c0 = safety_filter(in, nominal, desired, cp, up, arena);
+  ASSERT_GT(c0.v, 0.0);
+  EXPECT_LT(gap_after(c0.v, -dth), gap0);
+  // With it, no step it takes closes in, turned either way or not.
+  in.heading_sigma = 3.0 * kPi / 180.0;
+  const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
+  for (double turn : {-dth, 0.0, dth}) EXPECT_GE(gap_after(c.v, turn), gap0 - 1e-9) << "turn " << turn;
+}
+
 }  // namespace
 }  // namespace roundup::agent

@@ -49,6 +49,10 @@ struct ControlInput {
   /// s, one control tick: the safety layer's one-step (reciprocal) rule
   /// checks where a command puts the UAV after this long (ours).
   double step_dt = 0.1;
+  /// rad, standard deviation of the world's heading perturbation theta_dis
+  /// of (2) (a property of the vehicle): the one-step rule holds for steps
+  /// turned by up to kHeadingGuard of it either way (control.cpp).
+  double heading_sigma = 0.0;
 };
 
 /// Each term separately, for tests and for the explain output.

@@ -323,14 +323,7 @@ fdds::DomainParticipantQos participant_qos(const NodeOptions& opt) {
 
 Node::Node(const NodeOptions& opt) : opt_(opt) {
   registerroundupTypes();
-  static const bool lease_fix_checked = [] {  // once per process
-    if (!lease_check_fix_active())
-      spdlog::warn(
-          "the fix for Fast DDS 2.9.1's lease-check race is not in effect in this process "
-          "(common/src/fastdds_fixes.cpp); it may abort when a peer leaves");
-    return true;
-  }();
-  (void)lease_fix_checked;
+  warn_unless_lease_fix_active();
   const fdds::DomainParticipantQos pqos = participant_qos(opt);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       opt.domain, pqos, this, fdds::StatusMask::none());

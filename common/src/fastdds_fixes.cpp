@@ -35,6 +35,7 @@
 #include <mutex>
 
 #include <fastrtps/config.h>
+#include <spdlog/spdlog.h>
 
 #if FASTRTPS_VERSION_MAJOR == 2 && FASTRTPS_VERSION_MINOR == 9
 #define ROUNDUP_FIX_LEASE_CHECK 1
@@ -91,6 +92,18 @@ bool lease_check_fix_active() {
 #else
   return false;
 #endif
+}
+
+bool warn_unless_lease_fix_active() {
+  static const bool active = [] {
+    const bool a = lease_check_fix_active();
+    if (!a)
+      spdlog::warn(
+          "the fix for Fast DDS 2.9.1's lease-check race is not in effect in this process "
+          "(common/src/fastdds_fixes.cpp); it may abort when a peer leaves");
+    return a;
+  }();
+  return active;
 }
 
 }  // namespace roundup::dds

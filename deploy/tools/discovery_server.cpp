@@ -29,8 +29,7 @@ namespace fdds = eprosima::fastdds::dds;
 int run_discovery_server(const DiscoveryServerOptions& opt, const std::atomic<bool>& stop) {
   registerroundupTypes();
   // The server drops its clients by the same lease check as every participant.
-  if (!dds::lease_check_fix_active())
-    spdlog::warn("the fix for Fast DDS 2.9.1's lease-check race is not in effect (common/src/fastdds_fixes.cpp)");
+  dds::warn_unless_lease_fix_active();
   fdds::DomainParticipantQos q;
   q.name("roundup-discovery-server");
   auto& disc = q.wire_protocol().builtin.discovery_config;

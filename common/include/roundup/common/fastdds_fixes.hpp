@@ -7,8 +7,12 @@ namespace roundup::dds {
 
 /// True when this process's Fast DDS calls the project's race-free
 /// replacement of PDP::check_remote_participant_liveliness (see
-/// fastdds_fixes.cpp) instead of the library's own. Node checks it at
-/// start-up and warns if the fix is not in effect.
+/// fastdds_fixes.cpp) instead of the library's own.
 bool lease_check_fix_active();
+
+/// lease_check_fix_active(), with a warning in the log (once per process)
+/// when it is false. Every process that creates a participant calls it
+/// (Node does), which also links the fix into the executable.
+bool warn_unless_lease_fix_active();
 
 }  // namespace roundup::dds

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <memory>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,12 +41,20 @@ TEST(FastddsFixes, ParticipantsLeavingTogetherWithShortLeasesDoNotAbortTheOthers
       opt.lease_s = 0.02;
       nodes.push_back(std::make_unique<Node>(opt));
     }
-    // Until every node knows the nine others (bounded: 5 s).
+    // Until every node has discovered the nine others (bounded: 5 s). Seen
+    // at least once: with a 20 ms lease a busy machine may drop and
+    // rediscover a peer meanwhile.
+    std::vector<std::set<std::string>> seen(nodes.size());
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
     auto all_discovered = [&] {
-      for (const auto& n : nodes)
-        if (static_cast<int>(n->peers().size()) < kParticipants - 1) return false;
-      return true;
+      bool all = true;
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        for (const auto& ev : nodes[i]->take_peer_events())
+          if (ev.kind == roundup::dds::PeerEvent::Discovered && ev.name != nodes[i]->options().name)
+            seen[i].insert(ev.name);
+        all = all && static_cast<int>(seen[i].size()) >= kParticipants - 1;
+      }
+      return all;
     };
     while (!all_discovered() && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));

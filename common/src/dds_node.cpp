@@ -347,12 +347,25 @@ Node::Node(const NodeOptions& opt) : opt_(opt) {
 }
 
 Node::~Node() {
+  close();
+  waitset_.detach_condition(guard_);
+}
+
+void Node::close() {
   if (!participant_) return;
   for (auto* r : readers_) waitset_.detach_condition(r->get_statuscondition());  // no-op if not attached
-  waitset_.detach_condition(guard_);
   participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  topics_.clear();
+  writers_.clear();
+  partition_writers_.clear();
+  partition_publishers_.clear();
+  partition_subscribers_.clear();
+  readers_.clear();
 }
 
 fdds::Topic* Node::topic(TopicKind k) {

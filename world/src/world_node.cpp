@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -27,6 +28,24 @@ namespace {
 
 double seconds_since(steady::time_point t) {
   return std::chrono::duration<double>(steady::now() - t).count();
+}
+
+
+// Until no participant of the roster's agents and targets is left on the
+// domain (each leaves once it has taken the final clock), `limit_s` passes
+// or a stop is asked for. A killed one may linger until its lease expires.
+void wait_until_roster_left(const dds::Node& node, const std::vector<RosterEntry>& roster, double limit_s,
+                            const std::atomic<bool>& stop) {
+  std::set<std::string> names;
+  for (const auto& e : roster) names.insert(dds::uav_participant(e.uav_id));
+  const auto until = steady::now() + std::chrono::duration_cast<steady::duration>(
+                                         std::chrono::duration<double>(limit_s));
+  while (!stop.load() && steady::now() < until) {
+    bool any = false;
+    for (const auto& n : node.peers()) any = any || names.count(n) > 0;
+    if (!any) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 
@@ -390,17 +409,24 @@ int WorldApp::run() {
   world.set_extra("rejected_samples", rejects.json());
   world.set_extra("lockstep_stall_extensions", std::to_string(stalled_ticks));
   if (rejects.total() > 0) spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
+  const bool ok = world.state() == MissionState::Succeeded;
+  spdlog::info("mission {} after {:.1f} s simulated ({} ticks in {:.2f} s wall, {:.0f} ticks/s)",
+               ok ? "succeeded" : "failed", world.time(), world.tick(), run_s, run_s > 0 ? ticks / run_s : 0.0);
+  // Let the readers acknowledge the final clock, status and events, and the
+  // agents and targets leave (they do once they have taken the final
+  // clock), then leave the domain, and only then write the outputs: the
+  // record is written with the DDS memory (entity pools, the shared-memory
+  // segment) given back, so that it does not raise the world's peak memory
+  // (it used to add ~0.6 MB on top of the run's, docs/benchmarks.md).
+  clock_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  event_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  status_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  wait_until_roster_left(node, info.roster, 2.0, stop_);
+  node.close();
   if (!opt_.out_dir.empty()) {
     world.write_outputs(opt_.out_dir);
     spdlog::info("outputs written to {}", opt_.out_dir);
   }
-  const bool ok = world.state() == MissionState::Succeeded;
-  spdlog::info("mission {} after {:.1f} s simulated ({} ticks in {:.2f} s wall, {:.0f} ticks/s)",
-               ok ? "succeeded" : "failed", world.time(), world.tick(), run_s, run_s > 0 ? ticks / run_s : 0.0);
-  // Let the readers acknowledge the final clock, status and events.
-  clock_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-  event_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-  status_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   return ok ? kExitSuccess : kExitMissionFailed;
 }
 

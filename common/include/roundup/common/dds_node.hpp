@@ -141,6 +141,12 @@ class Node : public fdds::DomainParticipantListener {
   /// The participant name of a sample's writer ("?" if unknown), for logs.
   std::string source_name(const fdds::InstanceHandle_t& publication) const;
 
+  /// Leave the domain: delete every entity and the participant (its
+  /// shared-memory segment goes with it). Every reader and writer pointer of
+  /// this node is invalid afterwards; wake() stays safe. The destructor
+  /// calls it.
+  void close();
+
   fdds::DomainParticipant* participant() { return participant_; }
   const NodeOptions& options() const { return opt_; }
 

@@ -359,10 +359,13 @@ def case_record_replay():
     for topic in ("roundup/scenario", "roundup/status", "roundup/event"):
         if counts.get(topic, 0) < 1:
             raise Failure(f"expected at least one {topic} sample in the recording, got {counts}")
-    # Every tick from the first recorded one (the world does not wait for observers: the recorder's
-    # readers may match its volatile writers a few ticks after the start) to the last.
+    # Every tick from the first recorded one to the last. The world does not wait for observers: the
+    # recorder's readers match its volatile writers a little after the start, usually at tick 0, but up
+    # to 0.4 s of wall time later (40 ticks at 100 ticks/s) was seen on a loaded machine in a CI dry run:
+    # allow 0.5 s.
+    late_ticks = round(0.5 * 10 / 0.1)  # 0.5 s wall at time_scale 10, dt 0.1 s
     clock_ticks = sorted(c["data"]["tick"] for c in data["roundup/clock"])
-    if clock_ticks[0] > 10 or clock_ticks[-1] != ticks or meta["clock_ticks_missing"] != 0 or \
+    if clock_ticks[0] > late_ticks or clock_ticks[-1] != ticks or meta["clock_ticks_missing"] != 0 or \
             len(clock_ticks) != clock_ticks[-1] - clock_ticks[0] + 1:
         raise Failure(f"expected a clock sample per tick from about 0 to {ticks}, recorded "
                       f"{len(clock_ticks)} from {clock_ticks[0]} to {clock_ticks[-1]} "
@@ -377,12 +380,13 @@ def case_record_replay():
     # The recorded ground truth is the world's own trajectories.csv (to its 3 decimals).
     csv = {}
     for row in run.read_csv():
-        csv[(int(row[0]), int(row[2]))] = (float(row[4]), float(row[5]))
+        if int(row[0]) >= clock_ticks[0]:  # from the first tick the recorder saw
+            csv[(int(row[0]), int(row[2]))] = (float(row[4]), float(row[5]))
     state = {(e["data"]["tick"], e["data"]["uav_id"]): e["data"]["position"] for e in data["roundup/state"]}
     common = set(csv) & set(state)
     if len(common) < 0.9 * len(csv):
-        raise Failure(f"expected the recorded state to cover >= 90 % of trajectories.csv's {len(csv)} rows, "
-                      f"covers {len(common)}")
+        raise Failure(f"expected the recorded state to cover >= 90 % of the {len(csv)} trajectories.csv rows "
+                      f"from tick {clock_ticks[0]} on, covers {len(common)}")
     bad = [k for k in common if abs(csv[k][0] - state[k]["x"]) > 6e-4 or abs(csv[k][1] - state[k]["y"]) > 6e-4]
     if bad:
         k = sorted(bad)[0]

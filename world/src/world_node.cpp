@@ -4,7 +4,6 @@
 #include <chrono>
 #include <map>
 #include <set>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -31,23 +30,16 @@ double seconds_since(steady::time_point t) {
 }
 
 
-// Until no participant of the roster's agents and targets is left on the
-// domain (each leaves once it has taken the final clock), `limit_s` passes
-// or a stop is asked for. A killed one may linger until its lease expires.
-void wait_until_roster_left(const dds::Node& node, const std::vector<RosterEntry>& roster, double limit_s,
-                            const std::atomic<bool>& stop) {
+// Whether a participant of the roster's agents and targets is still on the
+// domain (each leaves once it has taken the final clock; a killed one
+// lingers until its lease expires).
+bool roster_present(const dds::Node& node, const std::vector<RosterEntry>& roster) {
   std::set<std::string> names;
   for (const auto& e : roster) names.insert(dds::uav_participant(e.uav_id));
-  const auto until = steady::now() + std::chrono::duration_cast<steady::duration>(
-                                         std::chrono::duration<double>(limit_s));
-  while (!stop.load() && steady::now() < until) {
-    bool any = false;
-    for (const auto& n : node.peers()) any = any || names.count(n) > 0;
-    if (!any) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  for (const auto& n : node.peers())
+    if (names.count(n) > 0) return true;
+  return false;
 }
-
 
 }  // namespace
 
@@ -421,7 +413,7 @@ int WorldApp::run() {
   clock_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   event_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   status_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-  wait_until_roster_left(node, info.roster, 2.0, stop_);
+  dds::wait_until(node, [&] { return !roster_present(node, info.roster); }, 2.0, stop_);
   node.close();
   if (!opt_.out_dir.empty()) {
     world.write_outputs(opt_.out_dir);

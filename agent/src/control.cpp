@@ -476,7 +476,11 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     double c = rollout_clearance(in, v, w, cp, up, arena);
     if (v <= 0.0 && cp.hover_horizon > cp.safety_horizon) c = std::min(c, hover_clearance(in, cp, up));
     // A step into a pose from which it could never turn round ranks below
-    // every command of the first two tiers.
+    // every command of the first two tiers. Note: a turning command is then
+    // rated by the best of its continuations (below), which do not carry
+    // this penalty, so for those it only holds for the constant turn; making
+    // it hold for the continuations too was no gain (design notes, "Open
+    // problems", 2026-12-15), and the code is left as measured.
     if (turnable_now && v > 0.0) {
       const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
       if (!can_turn_round(in, p1, in.heading + w * in.step_dt, up, turn_floor)) c = std::min(c, turn_floor - 1e-3);

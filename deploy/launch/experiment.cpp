@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -168,6 +169,76 @@ std::string markdown_table(const std::vector<RunRow>& rows) {
       << (g.clear_uav.n ? fmt(g.clear_uav.min, 2) : "–") << " | "
       << (g.clear_obs.n ? fmt(g.clear_obs.min, 2) : "–") << " | " << cell(g.agree, 3) << " | "
       << (g.gap.n ? fmt(100 * g.gap.mean(), 2) + " %" : "–") << " |\n";
+  }
+  return s.str();
+}
+
+double sign_test_p(long wins, long losses) {
+  const long n = wins + losses;
+  if (n <= 0) return 1.0;
+  const long k = std::min(wins, losses);
+  // 2 * P(X <= k), X ~ Binomial(n, 1/2), summed in log space (n may be
+  // thousands).
+  const double ln2 = std::log(2.0);
+  double sum = 0.0;
+  for (long i = 0; i <= k; ++i) {
+    const double ln_c = std::lgamma(static_cast<double>(n) + 1) - std::lgamma(static_cast<double>(i) + 1) -
+                        std::lgamma(static_cast<double>(n - i) + 1);
+    sum += std::exp(ln_c - static_cast<double>(n) * ln2);
+  }
+  return std::min(1.0, 2.0 * sum);
+}
+
+std::string paired_table(const std::vector<RunRow>& rows) {
+  std::vector<std::string> variants;
+  for (const RunRow& r : rows)
+    if (std::find(variants.begin(), variants.end(), r.variant) == variants.end()) variants.push_back(r.variant);
+  if (variants.size() < 2) return "";
+  const std::string& base = variants.front();
+  // (scenario, method, seed) -> the first variant's run.
+  std::map<std::tuple<std::string, std::string, uint64_t>, const RunRow*> first;
+  for (const RunRow& r : rows)
+    if (r.variant == base) first[{r.scenario, r.method, r.seed}] = &r;
+  struct Pair {
+    std::string scenario, variant, method;
+    long n = 0, won = 0, lost = 0, coll_more = 0, coll_fewer = 0;
+  };
+  std::vector<Pair> pairs;
+  std::map<std::string, std::size_t> index;
+  std::map<std::string, Pair> totals;  // variant + method -> over all scenarios
+  for (const RunRow& r : rows) {
+    if (r.variant == base) continue;
+    const auto it = first.find({r.scenario, r.method, r.seed});
+    if (it == first.end()) continue;
+    const RunRow& b = *it->second;
+    const std::string key = r.scenario + "\x1f" + r.variant + "\x1f" + r.method;
+    auto at = index.find(key);
+    if (at == index.end()) {
+      at = index.emplace(key, pairs.size()).first;
+      pairs.push_back(Pair{r.scenario, r.variant, r.method});
+    }
+    Pair& total = totals.try_emplace(r.variant + "\x1f" + r.method, Pair{"all", r.variant, r.method}).first->second;
+    for (Pair* p : {&pairs[at->second], &total}) {
+      ++p->n;
+      p->won += (r.success && !b.success) ? 1 : 0;
+      p->lost += (!r.success && b.success) ? 1 : 0;
+      p->coll_more += (r.collisions > 0 && b.collisions == 0) ? 1 : 0;
+      p->coll_fewer += (r.collisions == 0 && b.collisions > 0) ? 1 : 0;
+    }
+  }
+  for (const std::string& v : variants) {
+    if (v == base) continue;
+    for (const auto& [key, t] : totals)
+      if (t.variant == v) pairs.push_back(t);
+  }
+  std::ostringstream s;
+  s << "| scenario | variant | method | paired runs | only it succeeded | only " << base
+    << " succeeded | sign test p | only it collided | only " << base << " collided | sign test p |\n";
+  s << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Pair& p : pairs) {
+    s << "| " << p.scenario << " | " << p.variant << " | " << p.method << " | " << p.n << " | " << p.won << " | "
+      << p.lost << " | " << fmt(sign_test_p(p.won, p.lost), 3) << " | " << p.coll_more << " | " << p.coll_fewer
+      << " | " << fmt(sign_test_p(p.coll_more, p.coll_fewer), 3) << " |\n";
   }
   return s.str();
 }

@@ -66,6 +66,21 @@ std::string csv_line(const RunRow& r);
 /// run, path length, smoothness, minimum clearances, agreement, oracle gap.
 std::string markdown_table(const std::vector<RunRow>& rows);
 
+/// Two-sided exact sign test (binomial, p = 1/2) for `wins` against
+/// `losses` discordant pairs: the probability of a split at least this
+/// uneven if the two sides were equally good. 1 when there are none.
+double sign_test_p(long wins, long losses);
+
+/// Paired comparison of every variant against the first one, per scenario
+/// and method, on the seeds both ran: runs only the variant won (it
+/// succeeded, the first variant failed), runs only the first one won, the
+/// exact sign test's p-value, and the same for runs with a collision; a
+/// total row per variant over all scenarios. A change to a chaotic system
+/// flips single seeds both ways, so the difference of two success rates
+/// says little by itself; the discordant pairs say whether it is more than
+/// that. Empty when there is only one variant.
+std::string paired_table(const std::vector<RunRow>& rows);
+
 /// Bar chart (SVG) of the success rate with its Wilson 95 % interval: one
 /// group of bars per scenario (and variant), one bar per method.
 std::string success_chart_svg(const std::vector<RunRow>& rows, const std::string& title);

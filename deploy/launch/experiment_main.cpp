@@ -131,12 +131,20 @@ int main(int argc, char** argv) {
        << "all runs; agreement: mean claim agreement rate; oracle gap: mean over runs of the mean "
        << "optimality gap against the world's exact allocation on ground truth.\n\n";
     md << table;
+    const std::string paired = paired_table(rows);
+    if (!paired.empty())
+      md << "\n## Paired against variant " << rows.front().variant << "\n\n"
+         << "The same scenario, method and seed under each variant and under the first one: the runs only "
+         << "one of the two succeeded in (or had a collision in), and the two-sided exact sign test on those "
+         << "discordant runs (a small p: more than the seed-to-seed flips any change to the method causes).\n\n"
+         << paired;
   }
   {
     std::ofstream svg(fs::path(out) / "success.svg");
     svg << success_chart_svg(rows, "Success rate by scenario and method (" + std::to_string(spec.seeds) + " seeds)");
   }
   std::cout << table;
+  if (const std::string paired = paired_table(rows); !paired.empty()) std::cout << "\n" << paired;
   std::cerr << "roundup-experiment: " << rows.size() << " runs in " << static_cast<int>(wall) << " s; wrote "
             << (fs::path(out) / "results.csv").string() << ", results.md and success.svg"
             << "\n";

@@ -64,6 +64,48 @@ TEST(ExperimentTable, OneRowPerCellWithRateIntervalAndTimes) {
   EXPECT_EQ(t.find("variant"), std::string::npos);  // only the default variant: no column
 }
 
+TEST(SignTest, MatchesTheBinomialByHand) {
+  EXPECT_DOUBLE_EQ(sign_test_p(0, 0), 1.0);
+  EXPECT_NEAR(sign_test_p(5, 0), 2.0 / 32.0, 1e-12);
+  EXPECT_NEAR(sign_test_p(0, 6), 2.0 / 64.0, 1e-12);
+  EXPECT_NEAR(sign_test_p(10, 2), 2.0 * (1 + 12 + 66) / 4096.0, 1e-12);
+  EXPECT_DOUBLE_EQ(sign_test_p(3, 3), 1.0);
+  // Large counts stay finite and symmetric: 1100 / 1000 -> about 0.03.
+  const double p = sign_test_p(1100, 1000);
+  EXPECT_GT(p, 0.01);
+  EXPECT_LT(p, 0.05);
+  EXPECT_DOUBLE_EQ(p, sign_test_p(1000, 1100));
+}
+
+TEST(PairedTable, CountsTheDiscordantSeedsOfEachVariantAgainstTheFirst) {
+  std::vector<RunRow> rows;
+  // Variant "a" succeeds on seeds 1 and 2, "b" on 1, 3, 4 and 5; "b" collides on seed 6.
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    RunRow ra = row("s1", "m", seed <= 2, 10, 0);
+    ra.variant = "a";
+    ra.seed = seed;
+    RunRow rb = row("s1", "m", seed == 1 || (seed >= 3 && seed <= 5), 10, seed == 6 ? 1 : 0);
+    rb.variant = "b";
+    rb.seed = seed;
+    rows.push_back(ra);
+    rows.push_back(rb);
+  }
+  // A seed the first variant did not run is not paired.
+  RunRow extra = row("s1", "m", true, 10, 0);
+  extra.variant = "b";
+  extra.seed = 99;
+  rows.push_back(extra);
+  const std::string t = paired_table(rows);
+  // Only b: seeds 3, 4, 5; only a: seed 2; p = 2 * P(X <= 1 | n = 4) = 10/16.
+  EXPECT_NE(t.find("| s1 | b | m | 6 | 3 | 1 | 0.625 | 1 | 0 | 1.000 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("| all | b | m | 6 | 3 | 1 | 0.625 | 1 | 0 | 1.000 |"), std::string::npos) << t;
+  EXPECT_NE(t.find("only a succeeded"), std::string::npos) << t;
+  EXPECT_EQ(t.find("| s1 | a |"), std::string::npos) << t;  // the first variant is the reference
+  // One variant: nothing to pair.
+  rows.erase(std::remove_if(rows.begin(), rows.end(), [](const RunRow& r) { return r.variant == "b"; }), rows.end());
+  EXPECT_EQ(paired_table(rows), "");
+}
+
 TEST(ExperimentChart, OneBarPerCellAndMethodWithItsInterval) {
   const std::vector<RunRow> rows{row("a", "hungarian", true, 10, 0), row("a", "hungarian", false, 0, 0),
                                  row("a", "greedy", false, 0, 0), row("b", "hungarian", true, 12, 0),

@@ -179,13 +179,10 @@ double sign_test_p(long wins, long losses) {
   const long k = std::min(wins, losses);
   // 2 * P(X <= k), X ~ Binomial(n, 1/2), summed in log space (n may be
   // thousands).
-  const double ln2 = std::log(2.0);
+  const double ln_total = std::lgamma(static_cast<double>(n) + 1) - static_cast<double>(n) * std::log(2.0);
   double sum = 0.0;
-  for (long i = 0; i <= k; ++i) {
-    const double ln_c = std::lgamma(static_cast<double>(n) + 1) - std::lgamma(static_cast<double>(i) + 1) -
-                        std::lgamma(static_cast<double>(n - i) + 1);
-    sum += std::exp(ln_c - static_cast<double>(n) * ln2);
-  }
+  for (long i = 0; i <= k; ++i)
+    sum += std::exp(ln_total - std::lgamma(static_cast<double>(i) + 1) - std::lgamma(static_cast<double>(n - i) + 1));
   return std::min(1.0, 2.0 * sum);
 }
 

@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string table = markdown_table(rows);
+  const std::string paired = paired_table(rows);  // empty with one variant
   {
     std::ofstream md(fs::path(out) / "results.md");
     md << "# roundup-experiment results\n\n";
@@ -131,7 +132,6 @@ int main(int argc, char** argv) {
        << "all runs; agreement: mean claim agreement rate; oracle gap: mean over runs of the mean "
        << "optimality gap against the world's exact allocation on ground truth.\n\n";
     md << table;
-    const std::string paired = paired_table(rows);
     if (!paired.empty())
       md << "\n## Paired against variant " << rows.front().variant << "\n\n"
          << "The same scenario, method and seed under each variant and under the first one: the runs only "
@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     svg << success_chart_svg(rows, "Success rate by scenario and method (" + std::to_string(spec.seeds) + " seeds)");
   }
   std::cout << table;
-  if (const std::string paired = paired_table(rows); !paired.empty()) std::cout << "\n" << paired;
+  if (!paired.empty()) std::cout << "\n" << paired;
   std::cerr << "roundup-experiment: " << rows.size() << " runs in " << static_cast<int>(wall) << " s; wrote "
             << (fs::path(out) / "results.csv").string() << ", results.md and success.svg"
             << "\n";

@@ -141,7 +141,10 @@ struct ControlParams {
   /// this far ahead against the sensed obstacles, walls and UAVs (constant
   /// velocities); if it would come closer than safety_margin, the closest
   /// safe command of a small dynamic window is used instead. 0 = off.
-  double safety_horizon = 1.5;  ///< s
+  /// 2.25 s since 2026-12-15 (was 1.5): paired on the same 4800 runs (12
+  /// scenarios x seeds 1-200 and 1001-1200) the runs with a collision fell
+  /// from 41 to 14 with no change in successes (docs/design-notes.md).
+  double safety_horizon = 2.25;  ///< s
   double safety_margin = 2.0;   ///< m beyond the bodies' radii (sensed positions are noisy)
   /// s: hovering (v = 0, where a unicycle cannot turn) must keep the margin
   /// to the dynamic obstacles this long; <= safety_horizon = no extra check

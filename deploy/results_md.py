@@ -96,8 +96,11 @@ def main():
     w(f"- Time to roundup (mean over successful runs, all 12 scenarios): hungarian {th:.1f} s, greedy {tg:.1f} s: "
       f"hungarian is {100 * (1 - th / tg):.0f} % faster (the paper: 50 %). Greedy's successes are the easy runs, "
       "so the comparison flatters it.")
-    w(f"- hungarian overall: {kh} of {nh} runs succeed; {coll_h} runs end in a collision (all with obstacles; "
-      "see below).")
+    coll_obstacle = sum(int(r["collisions"]) > 0 and "obstacle" in r.get("failure", "") for r in h)
+    kinds = ("all with obstacles" if coll_obstacle == coll_h else
+             f"{coll_obstacle} with obstacles, {coll_h - coll_obstacle} between UAVs")
+    w(f"- hungarian overall: {kh} of {nh} runs succeed; {coll_h} run{'' if coll_h == 1 else 's'} "
+      f"end{'s' if coll_h == 1 else ''} in a collision" + (f" ({kinds}; see below)." if coll_h else "."))
     def collided(s):
         return sum(1 for r in h if r["scenario"] == s and int(r["collisions"]) > 0)
     bad = [(s, k, n, collided(s)) for s, k, n in

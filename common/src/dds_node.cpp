@@ -105,13 +105,21 @@ struct TopicQos {
   bool keep_all = false;
   int depth = 1;         // writer side, per instance
   int reader_depth = 1;  // reader side, per instance
-  bool periodic = false; // one sample per UAV per tick: Deadline QoS applies
+  bool periodic = false; // one sample per UAV per tick
+  bool deadline = false; // Deadline QoS of kPeriodicDeadline
 };
 
 // Deadline of the periodic topics (DESIGN.md: loss of a peer is seen with a
 // short participant lease plus Deadline QoS). Wall-clock seconds: one tick is
 // milliseconds in lockstep and dt in realtime, so a UAV silent for this long
 // is gone either way; the world counts missed deadlines per UAV.
+//
+// Only on `command`, the one periodic topic whose deadline status anybody
+// reads (the world's count of missed commands per UAV). Fast DDS 2.9.1
+// re-arms an instance's deadline timer on every sample written and taken,
+// each re-arm waking the participant's event thread: on sensor,
+// perception, claim and bid too, nobody read it, and it cost 17 % of all
+// context switches of a run (docs/benchmarks.md, 2026-12-15).
 constexpr double kPeriodicDeadline = 2.0;
 
 TopicQos topic_qos(TopicKind k) {
@@ -129,6 +137,7 @@ TopicQos topic_qos(TopicKind k) {
     case TopicKind::Sensor:
     case TopicKind::Command:
       q.periodic = true;
+      q.deadline = k == TopicKind::Command;
       // Readers keep 8 per UAV: a reader's history is per instance, not per
       // writer, so a misbehaving participant writing the same uav_id would
       // otherwise push the genuine sample out before the edge check sees
@@ -181,7 +190,7 @@ void apply_common(Q& qos, const TopicQos& q, int max_uavs, bool key, int depth) 
   // payloads on demand instead of preallocating the type's maximum size.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   qos.data_sharing().off();
-  if (q.periodic) qos.deadline().period = to_duration(kPeriodicDeadline);
+  if (q.deadline) qos.deadline().period = to_duration(kPeriodicDeadline);
 }
 
 // The content filter of the sensor readers: "uav_id = %0". Fast DDS's
@@ -278,7 +287,7 @@ void apply_transports(fdds::DomainParticipantQos& pqos, const NodeOptions& opt) 
 TopicInfo topic_info(TopicKind k) {
   const TopicQos q = topic_qos(k);
   TopicInfo t{topic_name(k), make_type_support(k).get_type_name(), keyed(k), q.reliable, q.transient_local,
-              q.keep_all, q.depth, q.reader_depth, q.periodic ? kPeriodicDeadline : 0.0};
+              q.keep_all, q.depth, q.reader_depth, q.deadline ? kPeriodicDeadline : 0.0};
   return t;
 }
 

@@ -188,8 +188,9 @@ def case_echo():
         listing.fail(f"expected state best effort and clock reliable, got {w['state']} / {w['clock']}")
     if not (w["event"]["transient_local"] and w["scenario"]["transient_local"]) or w["sensor"]["transient_local"]:
         listing.fail(f"expected event and scenario transient-local, sensor volatile: {w}")
-    if w["sensor"]["deadline_s"] != 2.0:
-        listing.fail(f"expected the sensor writer's deadline 2 s, got {w['sensor']}")
+    if w["command"]["deadline_s"] != 2.0 or w["sensor"]["deadline_s"] != 0:
+        listing.fail(f"expected a 2 s deadline on the command writers only, got command {w['command']}, "
+                     f"sensor {w['sensor']}")
     log(f"[echo-list] {len(j['participants'])} participants, {len(topics)} topics")
 
     # TOPIC: 40 JSON samples of UAV 2 only, in tick order, with the IDL's fields.

@@ -50,7 +50,10 @@ TEST(Topics, ShortAndFullNamesResolveUnknownIsNamed) {
   EXPECT_FALSE(state.reliable);
   EXPECT_TRUE(dds::topic_info(dds::TopicKind::Event).keep_all);
   EXPECT_TRUE(dds::topic_info(dds::TopicKind::Scenario).transient_local);
-  EXPECT_EQ(dds::topic_info(dds::TopicKind::Sensor).deadline_s, 2.0);
+  // Deadline QoS only where it is read: the world's count of missed commands.
+  EXPECT_EQ(dds::topic_info(dds::TopicKind::Command).deadline_s, 2.0);
+  EXPECT_EQ(dds::topic_info(dds::TopicKind::Sensor).deadline_s, 0.0);
+  EXPECT_EQ(dds::topic_info(dds::TopicKind::Perception).deadline_s, 0.0);
 }
 
 TEST(SampleJson, StateHasTheIdlFieldNames) {

@@ -310,8 +310,14 @@ int AgentApp::run() {
           msg::Perception pm = dds::to_msg(out.perception);
           msg::Claim cm = dds::to_msg(out.claim);
           msg::Command cmd = dds::to_msg(out.command);
-          perception_w->write(&pm);
+          // The order is on purpose: the claim before the command, so that
+          // the world (which drains claims when commands come) has it before
+          // it steps, as in the one-process runner; the perception (8 peer
+          // deliveries, read only at the next tick) after the command, so
+          // that the world's wait for the commands does not include them.
           claim_w->write(&cm);
+          command_w->write(&cmd);
+          perception_w->write(&pm);
           if (out.has_bid) {
             msg::Bid bm = dds::to_msg(out.bid);
             bid_w->write(&bm);
@@ -322,7 +328,6 @@ int AgentApp::run() {
                             "allocation (a determinism bug; reported once per peer)",
                             k, peer, k - 1);
           if (out.peers_out_of_range > 0) ++out_of_range_ticks;
-          command_w->write(&cmd);
           frames.erase(frames.begin());
           if (!frames.empty()) frame_arrived = steady::now();
           acted = true;

@@ -409,8 +409,17 @@ fdds::DataWriterQos Node::writer_qos(TopicKind k) const {
     // the messages on the tick path (docs/benchmarks.md: 200 -> ~290
     // lockstep ticks/s). Readers disable positive ACKs too (readers
     // without it, such as other vendors' tools, still match).
+    //
+    // The keep duration (after which an unacknowledged sample counts as
+    // acknowledged) is 5 s, not 1 s: Fast DDS 2.9.1 asserts
+    // (StatefulWriter::unsent_change_added_to_history, `interval.count() >=
+    // 0`; Debian builds keep asserts) that a write returns within the keep
+    // duration of its source timestamp, and a write to a just-killed peer's
+    // shared-memory port can wait out the port health check, 1 s by default
+    // per dead port: with 1 s, agents aborted in about one kill-world fault
+    // test in 20 (docs/design-notes.md "Fast DDS").
     wqos.reliable_writer_qos().disable_positive_acks.enabled = true;
-    wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(1.0);
+    wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(5.0);
     wqos.reliable_writer_qos().disable_heartbeat_piggyback = true;
   }
   return wqos;

@@ -26,6 +26,10 @@ AgentApp::AgentApp(const AgentOptions& opt)
 
 namespace {
 
+// How long the loop waits for the next frame before it looks again (for
+// the final clock, a lost world, a stop request): the frame itself wakes it.
+constexpr std::chrono::milliseconds kIdleWait{20};
+
 // Messages of one peer, by tick (the last few only).
 template <class T>
 struct ByTick {
@@ -154,15 +158,22 @@ int AgentApp::run() {
   const bool auction = p.method == Method::Auction;
   const bool lockstep = p.clock == ClockMode::Lockstep;
   // Peers' messages are only needed once this UAV's frame is there: they
-  // wake the loop only while it waits for a late peer.
+  // wake the loop only while it waits for a late peer. So is the clock: the
+  // world writes it before the frames, so it is there when the frame wakes
+  // the loop (one writer participant, one receive queue per process); it
+  // wakes the loop only while a frame waits for it (it was late, repaired
+  // by a NACK). The final clock, which no frame follows, is taken within
+  // kIdleWait.
   bool peers_wake = false;
   const auto wake_on_peers = [&](bool on) {
     if (on == peers_wake) return;
     node.set_wakeup(perception_r, on);
     node.set_wakeup(claim_r, on);
     node.set_wakeup(bid_r, on);
+    node.set_wakeup(clock_r, on);
     peers_wake = on;
   };
+  peers_wake = true;
   wake_on_peers(false);
 
   while (!stop_.load()) {
@@ -341,7 +352,7 @@ int AgentApp::run() {
     wake_on_peers(!frames.empty());
     // Event-driven: new samples or a peer event wake us; the timeout only
     // bounds the lockstep wait for a late peer.
-    node.wait(std::chrono::milliseconds(frames.empty() ? 100 : 5));
+    node.wait(frames.empty() ? kIdleWait : std::chrono::milliseconds(5));
   }
 
   if (rejects.total() > 0) {

@@ -12,6 +12,7 @@
 #                     ROS_DISCOVERY_SERVER); the discovery-server role listens there
 #   ROUNDUP_STARTUP_TIMEOUT   seconds to wait for the other processes (default 60: hosts start apart)
 #   ROUNDUP_ARGS      extra arguments for the process (e.g. "--log-level debug")
+#   ROUNDUP_SCHED     batch (default: Linux SCHED_BATCH, as roundup-launch --sched batch) | normal
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 bin=${ROUNDUP_BIN:-$here/../build/bin}
@@ -25,18 +26,23 @@ if [[ -n "${ROUNDUP_DISCOVERY_SERVER:-}" ]]; then
 fi
 # shellcheck disable=SC2206
 extra=(${ROUNDUP_ARGS:-})
+case "${ROUNDUP_SCHED:-batch}" in
+  batch) pre=(chrt --batch 0) ;;
+  normal) pre=() ;;
+  *) echo "run-role.sh: ROUNDUP_SCHED must be batch or normal, not '$ROUNDUP_SCHED'" >&2; exit 2 ;;
+esac
 case "$role" in
   world)
     scenario=${ROUNDUP_SCENARIO:?ROUNDUP_SCENARIO must name the scenario file for the world}
     out=${ROUNDUP_OUT:-runs/$(basename "$scenario" .yaml)}
-    exec "$bin/roundup-world" "$scenario" --out "$out" "${common[@]}" "${extra[@]}" ;;
+    exec "${pre[@]}" "$bin/roundup-world" "$scenario" --out "$out" "${common[@]}" "${extra[@]}" ;;
   agent-[0-9]*)
-    exec "$bin/roundup-agent" --id "${role#agent-}" "${common[@]}" "${extra[@]}" ;;
+    exec "${pre[@]}" "$bin/roundup-agent" --id "${role#agent-}" "${common[@]}" "${extra[@]}" ;;
   target-[0-9]*)
-    exec "$bin/roundup-target" --id "${role#target-}" "${common[@]}" "${extra[@]}" ;;
+    exec "${pre[@]}" "$bin/roundup-target" --id "${role#target-}" "${common[@]}" "${extra[@]}" ;;
   discovery-server)
     addr=${ROUNDUP_DISCOVERY_SERVER:?ROUNDUP_DISCOVERY_SERVER=IP:PORT must say where the server listens}
-    exec "$bin/roundup-discovery-server" --ip "${addr%:*}" --port "${addr##*:}" "${extra[@]}" ;;
+    exec "${pre[@]}" "$bin/roundup-discovery-server" --ip "${addr%:*}" --port "${addr##*:}" "${extra[@]}" ;;
   *)
     echo "run-role.sh: unknown role '$role' (world, agent-N, target-N, discovery-server)" >&2
     exit 2 ;;

@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
   app.add_option("--transport", opt.transport,
                  "DDS transport of every process: shm (shared memory + UDP, default) or udp (UDP only)")
       ->check(CLI::IsMember({"shm", "udp"}));
+  app.add_option("--sched", opt.sched,
+                 "scheduling policy of the processes: batch (SCHED_BATCH, default: a process woken by a sample "
+                 "does not preempt the running one) or normal")
+      ->check(CLI::IsMember({"batch", "normal"}));
   app.add_flag("--plan", opt.plan_only, "check the scenario and the faults, print the fault plan, spawn nothing");
   app.add_option("--world-lost-wait", opt.world_lost_wait,
                  "after the world died: seconds the others have to exit by themselves")

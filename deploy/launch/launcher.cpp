@@ -1,6 +1,7 @@
 #include "launcher.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
@@ -54,7 +55,19 @@ struct Child {
   int signal = 0;     // when it was killed by a signal
   double cpu_s = 0;
   long max_rss_kb = 0;
+  std::string sched;  // its scheduling policy, as the kernel reported it once the run had started
 };
+
+// The name of a process's scheduling policy (--sched), "" if it is gone.
+std::string sched_name(pid_t pid) {
+  switch (sched_getscheduler(pid)) {
+    case SCHED_OTHER: return "normal";
+    case SCHED_BATCH: return "batch";
+    case SCHED_IDLE: return "idle";
+    case -1: return "";
+    default: return "realtime";
+  }
+}
 
 std::string self_dir() {
   std::error_code ec;
@@ -64,13 +77,24 @@ std::string self_dir() {
 
 // fork + exec with stdout/stderr into `log`, in a process group of its own
 // so that Ctrl-C reaches only the launcher, which stops the children itself.
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log, bool batch) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
+    // SCHED_BATCH (Linux, no privilege needed): a process woken by a
+    // sample does not preempt the one running, which goes on to its next
+    // wait; on 2 cores with 13 processes that halves the context switches
+    // of a lockstep run and raises the tick rate (docs/benchmarks.md,
+    // "Scheduling"). A failure only costs speed: said in the child's log.
+    if (batch) {
+      const struct sched_param sp {};
+      if (sched_setscheduler(0, SCHED_BATCH, &sp) != 0)
+        std::fprintf(stderr, "roundup-launch: cannot set SCHED_BATCH (%s); running with the default policy\n",
+                     std::strerror(errno));
+    }
     // If the launcher itself is killed, its children get SIGTERM too.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     sigset_t none;
@@ -293,7 +317,7 @@ int launch(const LaunchOptions& opt) {
       return kLaunchCrashed;
     }
     server.log = (fs::path(out_dir) / "logs" / "discovery-server.log").string();
-    server.pid = spawn({exe, "--ip", ds_ip, "--port", std::to_string(ds_port)}, server.log);
+    server.pid = spawn({exe, "--ip", ds_ip, "--port", std::to_string(ds_port)}, server.log, opt.sched == "batch");
     server.running = server.pid > 0;
     const std::string uri = ds_ip + ":" + std::to_string(ds_port);
     setenv("ROS_DISCOVERY_SERVER", uri.c_str(), 1);
@@ -353,7 +377,7 @@ int launch(const LaunchOptions& opt) {
   const std::string dom = std::to_string(opt.domain);
   const std::string timeout = std::to_string(opt.startup_timeout);
   const auto start_child = [&](Child& c) {
-    c.pid = spawn(c.argv, c.log);
+    c.pid = spawn(c.argv, c.log, opt.sched == "batch");
     c.running = c.pid > 0;
   };
   const auto add = [&](const std::string& name, const std::string& file, std::vector<std::string> argv) {
@@ -460,7 +484,11 @@ int launch(const LaunchOptions& opt) {
     if (!in.empty()) {
       last = dds::from_msg(in.back());
       have_status = true;
-      if (first_status_s < 0) first_status_s = std::chrono::duration<double>(steady::now() - t_launch).count();
+      if (first_status_s < 0) {
+        first_status_s = std::chrono::duration<double>(steady::now() - t_launch).count();
+        for (auto& c : children)
+          if (c.running) c.sched = sched_name(c.pid);
+      }
     }
     if (clock_r) {
       clock_in.clear();
@@ -633,8 +661,10 @@ int launch(const LaunchOptions& opt) {
     bench["ticks_per_second"] = summary.value("ticks_per_second", 0.0);
     bench["discovery_s"] = summary.value("discovery_s", -1.0);
     bench["launch_to_first_status_s"] = first_status_s;
+    bench["sched"] = opt.sched;
+    bench["transport"] = opt.transport;
     std::cout << "\nbenchmark (" << p.uav.count << " mission UAVs vs " << p.target.count << " targets, "
-              << to_string(p.clock) << ")\n";
+              << to_string(p.clock) << ", scheduling " << opt.sched << ", transport " << opt.transport << ")\n";
     std::printf("  lockstep ticks per second: %.0f\n", bench["ticks_per_second"].get<double>());
     std::printf("  discovery (world start -> every process ready): %.3f s\n", bench["discovery_s"].get<double>());
     std::printf("  launch -> first status: %.3f s\n", first_status_s);
@@ -642,7 +672,8 @@ int launch(const LaunchOptions& opt) {
     double max_rss = 0;
     for (const auto& c : children) {
       std::printf("  %-12s %10.3f %14.1f\n", c.name.c_str(), c.cpu_s, c.max_rss_kb / 1024.0);
-      bench["processes"].push_back({{"name", c.name}, {"cpu_s", c.cpu_s}, {"max_rss_mb", c.max_rss_kb / 1024.0}});
+      bench["processes"].push_back(
+          {{"name", c.name}, {"cpu_s", c.cpu_s}, {"max_rss_mb", c.max_rss_kb / 1024.0}, {"sched", c.sched}});
       max_rss = std::max(max_rss, c.max_rss_kb / 1024.0);
     }
     bench["max_rss_mb"] = max_rss;

@@ -41,6 +41,7 @@ struct LaunchOptions {
   /// before the launcher stops them.
   double world_lost_wait = 10.0;
   std::string transport = "shm";       ///< shm (shared memory + UDP, Fast DDS's default) | udp
+  std::string sched = "batch";          ///< Linux scheduling policy of the children: batch (SCHED_BATCH) | normal
   bool plan_only = false;               ///< --plan: print the checked fault plan, spawn nothing
   /// IP:PORT of a Fast DDS discovery server the launcher starts itself
   /// (fast-discovery-server -i 0) and makes every process a client of

@@ -435,6 +435,37 @@ def case_default():
                  f"got {s.get('claim_agreement')}")
 
 
+def case_bench():
+    """--bench: bench.json with ticks/s, discovery time, CPU, peak memory and the scheduling policy each
+    process really ran with (SCHED_BATCH by default, the default policy with --sched normal)."""
+    (d,) = pick_domains(ARGS.index)
+    for policy, extra in (("batch", ["--bench"]), ("normal", ["--bench", "--sched", "normal"])):
+        run = Launch(f"bench-{policy}", scenario("smoke.yaml"), d, extra).start()
+        run.wait()
+        run.check_cleanup()
+        run.expect_rc(0)
+        path = os.path.join(run.out, "bench.json")
+        try:
+            with open(path) as f:
+                b = json.load(f)
+        except (OSError, ValueError) as e:
+            run.fail(f"expected a JSON {path}: {e}")
+        if not b.get("ticks_per_second", 0) > 0 or not b.get("discovery_s", 0) > 0:
+            run.fail(f"expected positive ticks_per_second and discovery_s in {path}, got {b}")
+        if b.get("sched") != policy:
+            run.fail(f"expected sched {policy!r} in {path}, got {b.get('sched')!r}")
+        procs = b.get("processes", [])
+        if sorted(p.get("name") for p in procs) != sorted(["world", "agent 1", "agent 2", "agent 3", "target 101"]):
+            run.fail(f"expected the 5 processes of smoke.yaml in {path}, got {[p.get('name') for p in procs]}")
+        for p in procs:
+            if p.get("sched") != policy:
+                run.fail(f"expected {p['name']} to run with policy {policy!r}, the kernel said {p.get('sched')!r}")
+            if not (p.get("cpu_s", 0) > 0 and 1 < p.get("max_rss_mb", 0) < 1000):
+                run.fail(f"expected a CPU time and a peak RSS for {p['name']}, got {p}")
+        if f"scheduling {policy}" not in run.stdout() or "lockstep ticks per second" not in run.stdout():
+            run.fail(f"expected the benchmark table (scheduling {policy}) on stdout")
+
+
 def case_realtime():
     """smoke.yaml on the realtime clock, 4x faster than the wall clock."""
     (d,) = pick_domains(ARGS.index)
@@ -645,6 +676,7 @@ CASES = {
     "realtime_limited_sensing": case_realtime_limited_sensing,
     "auction": case_auction,
     "smoke": case_smoke,
+    "bench": case_bench,
     "default": case_default,
     "realtime": case_realtime,
     "equivalence": case_equivalence,

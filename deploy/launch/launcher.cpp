@@ -84,17 +84,6 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log, bool b
   const pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
-    // SCHED_BATCH (Linux, no privilege needed): a process woken by a
-    // sample does not preempt the one running, which goes on to its next
-    // wait; on 2 cores with 13 processes that halves the context switches
-    // of a lockstep run and raises the tick rate (docs/benchmarks.md,
-    // "Scheduling"). A failure only costs speed: said in the child's log.
-    if (batch) {
-      const struct sched_param sp {};
-      if (sched_setscheduler(0, SCHED_BATCH, &sp) != 0)
-        std::fprintf(stderr, "roundup-launch: cannot set SCHED_BATCH (%s); running with the default policy\n",
-                     std::strerror(errno));
-    }
     // If the launcher itself is killed, its children get SIGTERM too.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     sigset_t none;
@@ -105,6 +94,19 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log, bool b
       dup2(fd, 1);
       dup2(fd, 2);
       close(fd);
+    }
+    // SCHED_BATCH (Linux, no privilege needed): a process woken by a
+    // sample does not preempt the one running, which goes on to its next
+    // wait; on 2 cores with 13 processes that halves the context switches
+    // of a lockstep run and raises the tick rate (docs/benchmarks.md,
+    // "Scheduling"). A failure only costs speed: said in the child's log
+    // (write(2): only async-signal-safe calls between fork and exec).
+    if (batch) {
+      const struct sched_param sp {};
+      if (sched_setscheduler(0, SCHED_BATCH, &sp) != 0) {
+        static const char msg[] = "roundup-launch: cannot set SCHED_BATCH; running with the default policy\n";
+        [[maybe_unused]] const ssize_t n = write(2, msg, sizeof msg - 1);
+      }
     }
     execv(args[0], args.data());
     std::fprintf(stderr, "cannot execute %s: %s\n", args[0], std::strerror(errno));

@@ -26,9 +26,9 @@ AgentApp::AgentApp(const AgentOptions& opt)
 
 namespace {
 
-// How long the loop waits for the next frame before it looks again (for
-// the final clock, a lost world, a stop request): the frame itself wakes it.
-constexpr std::chrono::milliseconds kIdleWait{20};
+// How long the loop waits for the next sample before it looks again (a
+// lost world, a stop request): samples and peer events wake it.
+constexpr std::chrono::milliseconds kIdleWait{100};
 
 // Messages of one peer, by tick (the last few only).
 template <class T>
@@ -167,19 +167,16 @@ int AgentApp::run() {
   const bool auction = p.method == Method::Auction;
   const bool lockstep = p.clock == ClockMode::Lockstep;
   // Peers' messages are only needed once this UAV's frame is there: they
-  // wake the loop only while it waits for a late peer. So is the clock: the
-  // world writes it before the frames, so it is there when the frame wakes
-  // the loop (one writer participant, one receive queue per process); it
-  // wakes the loop only while a frame waits for it (it was late, repaired
-  // by a NACK). The final clock, which no frame follows, is taken within
-  // kIdleWait.
+  // wake the loop only while it waits for a late peer. (The readers start
+  // attached, hence the detach below.) The clock keeps waking it: taken at
+  // once, forged clocks cannot push the world's out of the reader's history
+  // before the frame comes (tests/system/fault_test.py bad_samples).
   bool peers_wake = false;
   const auto wake_on_peers = [&](bool on) {
     if (on == peers_wake) return;
     node.set_wakeup(perception_r, on);
     node.set_wakeup(claim_r, on);
     node.set_wakeup(bid_r, on);
-    node.set_wakeup(clock_r, on);
     peers_wake = on;
   };
   peers_wake = true;

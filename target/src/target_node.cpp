@@ -58,10 +58,6 @@ int TargetApp::run() {
   std::vector<dds::fdds::InstanceHandle_t> from;
   const std::string world_name = dds::participant_name("world");
   bool finished = false;
-  // Only the frames wake the loop: the world writes the clock before them,
-  // so it is there when a frame comes; the final clock, which no frame
-  // follows, is taken within the idle wait (20 ms).
-  node.set_wakeup(clock_r, false);
   while (!stop_.load()) {
     clock_in.clear();
     sensor_in.clear();
@@ -111,7 +107,7 @@ int TargetApp::run() {
                     static_cast<int>(kExitPeerLost));
       return kExitPeerLost;
     }
-    if (sensor_in.empty()) node.wait(std::chrono::milliseconds(20));
+    if (sensor_in.empty()) node.wait(std::chrono::milliseconds(100));
   }
   if (rejects.total() > 0) {
     spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());

@@ -422,13 +422,6 @@ fdds::DataWriterQos Node::writer_qos(TopicKind k) const {
     wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(5.0);
     wqos.reliable_writer_qos().disable_heartbeat_piggyback = true;
   }
-  // The clock too is written every tick: without a heartbeat piggybacked on
-  // each sample, its 12 readers do not answer each one with an ACKNACK (12
-  // messages to the world per tick). It keeps positive ACKs: the world waits
-  // for the final clock's acknowledgement (or its readers' leaving) before
-  // it leaves; the 0.2 s periodic heartbeat asks for it. 2026-12-15: 3-6 %
-  // fewer context switches per run, docs/benchmarks.md.
-  if (k == TopicKind::Clock) wqos.reliable_writer_qos().disable_heartbeat_piggyback = true;
   return wqos;
 }
 

@@ -168,9 +168,10 @@ int AgentApp::run() {
   const bool lockstep = p.clock == ClockMode::Lockstep;
   // Peers' messages are only needed once this UAV's frame is there: they
   // wake the loop only while it waits for a late peer. (The readers start
-  // attached, hence the detach below.) The clock keeps waking it: taken at
-  // once, forged clocks cannot push the world's out of the reader's history
-  // before the frame comes (tests/system/fault_test.py bad_samples).
+  // attached, hence the detach below.) The clock keeps waking it, so that
+  // clocks are taken as they come: with forged clocks around, waiting for
+  // the frame would leave the world's clock to share the reader's history
+  // (8 samples) with them for longer.
   bool peers_wake = false;
   const auto wake_on_peers = [&](bool on) {
     if (on == peers_wake) return;

@@ -167,12 +167,12 @@ int AgentApp::run() {
   const bool auction = p.method == Method::Auction;
   const bool lockstep = p.clock == ClockMode::Lockstep;
   // Peers' messages are only needed once this UAV's frame is there: they
-  // wake the loop only while it waits for a late peer. (The readers start
-  // attached, hence the detach below.) The clock keeps waking it, so that
-  // clocks are taken as they come: with forged clocks around, waiting for
-  // the frame would leave the world's clock to share the reader's history
-  // (8 samples) with them for longer.
-  bool peers_wake = false;
+  // wake the loop only while it waits for a late peer. The readers start
+  // attached (Node::reader), hence the detach below. The clock keeps
+  // waking it, so that clocks are taken as they come: with forged clocks
+  // around, waiting for the frame would leave the world's clock to share
+  // the reader's history (8 samples) with them for longer.
+  bool peers_wake = true;
   const auto wake_on_peers = [&](bool on) {
     if (on == peers_wake) return;
     node.set_wakeup(perception_r, on);
@@ -180,7 +180,6 @@ int AgentApp::run() {
     node.set_wakeup(bid_r, on);
     peers_wake = on;
   };
-  peers_wake = true;
   wake_on_peers(false);
 
   while (!stop_.load()) {

@@ -112,13 +112,7 @@ int AgentApp::run() {
   const Params& p = joined.info->params;
   // A restart: known here if a clock came while discovering the peers;
   // otherwise the first clock of the loop tells (a run starts at tick 0).
-  bool told_joined = false;
-  const auto tell_joined = [&](std::size_t live) {
-    if (told_joined) return;
-    spdlog::info("joined a run under way (a restart): {} UAVs live", live);
-    told_joined = true;
-  };
-  if (running_live) tell_joined(running_live->size());
+  if (running_live) spdlog::info("joined a run under way (a restart): {} UAVs live", running_live->size());
   bool first_clock = true;
 
   AgentCore core(opt_.id, p);
@@ -198,7 +192,8 @@ int AgentApp::run() {
       if (!dds::accept_sample(node, rejects, "clock", validate_clock(c.tick(), live, edge), -1, from[i], world_name))
         continue;
       if (c.finished()) finished = true;
-      if (first_clock && !c.finished() && c.tick() > 0) tell_joined(live.size());
+      if (first_clock && !running_live && !c.finished() && c.tick() > 0)
+        spdlog::info("joined a run under way (a restart): {} UAVs live", live.size());
       first_clock = false;
       if (!c.finished()) log_live_changes(c.tick(), live);
       edge.tick = std::max(edge.tick, c.tick());

@@ -57,7 +57,6 @@ int AgentApp::run() {
   auto* clock_r = node.reader(TopicKind::Clock);
   auto* sensor_r = node.reader(TopicKind::Sensor, opt_.id);
   auto* perception_r = node.reader(TopicKind::Perception);
-  auto* claim_r = node.reader(TopicKind::Claim);
   auto* command_w = node.writer(TopicKind::Command);
   auto* perception_w = node.writer(TopicKind::Perception);
   auto* claim_w = node.writer(TopicKind::Claim);
@@ -71,8 +70,11 @@ int AgentApp::run() {
   spec.role = Role::Mission;
   spec.domain = opt_.domain;
   spec.timeout_s = opt_.startup_timeout;
-  // Every mission UAV's perception/claim (its own included), the world's
-  // sensor and clock writers, and the world's command reader.
+  // Every mission UAV's perception (its own included), the world's sensor
+  // and clock writers, and the world's command and claim readers. An agent
+  // writes its claim for the world (and DDS tools) only: its peers read it
+  // in short inside its perception (docs/design-notes.md "Claims ride on
+  // the perception").
   // A process that starts during a run (a restart) needs only the mission
   // UAVs still live: the newest clock tells which (itself counted).
   std::optional<std::vector<int>> running_live;
@@ -97,9 +99,8 @@ int AgentApp::run() {
     }
     const bool bids = s.params.method != Method::Auction ||
                       (dds::matched(bid_r) >= n && dds::matched(bid_w) >= n);
-    return dds::matched(perception_r) >= n && dds::matched(claim_r) >= n && dds::matched(perception_w) >= n &&
-           dds::matched(claim_w) >= n && dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 &&
-           dds::matched(command_w) >= 1 && bids;
+    return dds::matched(perception_r) >= n && dds::matched(perception_w) >= n && dds::matched(claim_w) >= 1 &&
+           dds::matched(sensor_r) >= 1 && dds::matched(clock_r) >= 1 && dds::matched(command_w) >= 1 && bids;
   };
   spec.missing = [&](const dds::ScenarioInfo& s) {
     return fmt::format("matched {} of {} mission UAVs' perception writers, world sensor writer {}, clock {}",
@@ -119,7 +120,6 @@ int AgentApp::run() {
   std::map<int64_t, std::vector<int>> clocks;  // tick -> live ids
   std::map<int64_t, SensorFrame> frames;
   std::map<int, ByTick<Perception>> perceptions;
-  std::map<int, ByTick<Claim>> claims;
   std::map<int, ByTick<Bid>> bids;
   std::set<int> warned_disagree;
   int64_t out_of_range_ticks = 0;
@@ -156,7 +156,6 @@ int AgentApp::run() {
   std::vector<msg::Clock> clock_in;
   std::vector<msg::SensorFrame> sensor_in;
   std::vector<msg::Perception> perception_in;
-  std::vector<msg::Claim> claim_in;
   std::vector<msg::Bid> bid_in;
   const bool auction = p.method == Method::Auction;
   const bool lockstep = p.clock == ClockMode::Lockstep;
@@ -170,7 +169,6 @@ int AgentApp::run() {
   const auto wake_on_peers = [&](bool on) {
     if (on == peers_wake) return;
     node.set_wakeup(perception_r, on);
-    node.set_wakeup(claim_r, on);
     node.set_wakeup(bid_r, on);
     peers_wake = on;
   };
@@ -180,7 +178,6 @@ int AgentApp::run() {
     clock_in.clear();
     sensor_in.clear();
     perception_in.clear();
-    claim_in.clear();
     bid_in.clear();
     from.clear();
     // Every sample is checked at the edge (validate.hpp): content, and that
@@ -217,14 +214,6 @@ int AgentApp::run() {
       if (dds::accept_sample(node, rejects, "perception", validate(m, edge), m.uav_id, from[i],
                              dds::uav_participant(m.uav_id)))
         perceptions[m.uav_id].put(m);
-    }
-    from.clear();
-    dds::take_all(claim_r, claim_in, from);
-    for (std::size_t i = 0; i < claim_in.size(); ++i) {
-      Claim m = dds::from_msg(claim_in[i]);
-      if (dds::accept_sample(node, rejects, "claim", validate(m, edge), m.uav_id, from[i],
-                             dds::uav_participant(m.uav_id)))
-        claims[m.uav_id].put(m);
     }
     from.clear();
     dds::take_all(bid_r, bid_in, from);
@@ -293,7 +282,7 @@ int AgentApp::run() {
           for (int id : live) {
             if (id == opt_.id || is_target_id(id)) continue;
             if (prev != clocks.end() && !std::binary_search(prev->second.begin(), prev->second.end(), id)) continue;
-            if (!perceptions[id].at(k - 1) || !claims[id].at(k - 1) || (auction && !bids[id].at(k - 1)))
+            if (!perceptions[id].at(k - 1) || (auction && !bids[id].at(k - 1)))
               complete = false;
           }
         }
@@ -305,7 +294,6 @@ int AgentApp::run() {
           for (int id : live) {
             if (id == opt_.id || is_target_id(id)) continue;
             const Perception* pe = perceptions[id].latest_at_or_before(k - 1);
-            const Claim* cl = claims[id].latest_at_or_before(k - 1);
             const auto prev = clocks.find(k - 1);
             const bool was_live = prev == clocks.end() ||
                                   std::binary_search(prev->second.begin(), prev->second.end(), id);
@@ -314,7 +302,6 @@ int AgentApp::run() {
                            "using its latest (warned once per peer)",
                            k, id, k - 1, p.runtime.peer_wait);
             if (pe) in.peer_perceptions.push_back(*pe);
-            if (cl) in.peer_claims.push_back(*cl);
             if (auction)
               if (const Bid* b = bids[id].latest_at_or_before(k - 1)) in.peer_bids.push_back(*b);
           }

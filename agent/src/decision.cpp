@@ -35,6 +35,24 @@ uint64_t input_digest(const allocator::FusedPicture& picture,
   return h.value();
 }
 
+ClaimSummary summary_of(const Claim& c) {
+  return ClaimSummary{c.version, c.input_digest, c.allocation_digest, c.target_id, c.cluster, c.slot, c.cost};
+}
+
+Claim claim_of(const Perception& p) {
+  Claim c;
+  c.uav_id = p.uav_id;
+  c.tick = p.tick;
+  c.version = p.claim.version;
+  c.input_digest = p.claim.input_digest;
+  c.allocation_digest = p.claim.allocation_digest;
+  c.target_id = p.claim.target_id;
+  c.cluster = p.claim.cluster;
+  c.slot = p.claim.slot;
+  c.cost = p.claim.cost;
+  return c;
+}
+
 std::vector<allocator::Pin> resolve_conflicts(const std::vector<Claim>& claims) {
   // (cluster key, slot) -> best (cost, id) so far and how many claim it.
   struct Contest {
@@ -248,8 +266,10 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
     previous_target[id_] = own_previous_claim_->target_id;
     heard_claims.push_back(*own_previous_claim_);
   }
-  for (const auto& c : in.peer_claims) {
-    if (c.uav_id == id_ || !hears(c.uav_id)) continue;
+  // Peers' claims come inside their perceptions (ClaimSummary).
+  for (const auto& pe : in.peer_perceptions) {
+    if (pe.uav_id == id_ || !hears(pe.uav_id)) continue;
+    const Claim c = claim_of(pe);
     previous_target[c.uav_id] = c.target_id;
     heard_claims.push_back(c);
     // Same inputs must give the same allocation (DESIGN.md step 5).
@@ -367,6 +387,7 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
       why = "cheaper for the team: own cost " + fmt_cost(out.claim.cost) + " m incl. hysteresis";
     out.claim.change_reason = "target " + std::to_string(from) + " -> " + std::to_string(to) + ": " + why;
   }
+  out.perception.claim = summary_of(out.claim);
   own_previous_ = out.perception;
   own_previous_claim_ = out.claim;
   return out;

@@ -85,6 +85,15 @@ msg::Perception to_msg(const Perception& p) {
     o.velocity(v2(t.velocity));
     m.targets().push_back(o);
   }
+  const ClaimSummary& c = p.claim;
+  msg::ClaimSummary& mc = m.claim();
+  mc.version(c.version);
+  mc.input_digest(c.input_digest);
+  mc.allocation_digest(c.allocation_digest);
+  mc.target_id(c.target_id);
+  mc.cluster(c.cluster);
+  mc.slot(c.slot);
+  mc.cost(c.cost);
   return m;
 }
 
@@ -96,6 +105,9 @@ Perception from_msg(const msg::Perception& m) {
   p.heading = m.heading();
   for (const auto& o : m.targets())
     p.targets.push_back(TargetObservation{o.target_id(), o.stamp_tick(), v2(o.position()), v2(o.velocity())});
+  const msg::ClaimSummary& mc = m.claim();
+  p.claim = ClaimSummary{mc.version(), mc.input_digest(), mc.allocation_digest(), mc.target_id(),
+                         mc.cluster(),  mc.slot(),        mc.cost()};
   return p;
 }
 

@@ -136,6 +136,13 @@ Reject validate(const Perception& p, const Edge& e) {
     ROUNDUP_CHECK(t.stamp_tick <= p.tick, Reject::FutureTick);
     ROUNDUP_CHECK(t.stamp_tick >= p.tick - e.behind, Reject::StaleTick);
   }
+  // Its claim in short: the same checks as the claim's.
+  ROUNDUP_CHECK(is_finite(p.claim.cost), Reject::NotFinite);
+  if (p.claim.target_id != -1)
+    if (Reject r = id_role(p.claim.target_id, Role::Target, e); r != Reject::Ok) return r;
+  if (p.claim.cluster != -1)
+    if (Reject r = id_role(p.claim.cluster, Role::Target, e); r != Reject::Ok) return r;
+  ROUNDUP_CHECK(p.claim.slot >= -1 && p.claim.slot < 256, Reject::OutOfRange);
   return tick_window(p.tick, e);
 }
 

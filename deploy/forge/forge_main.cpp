@@ -47,6 +47,7 @@ const std::vector<std::pair<std::string, std::string>> kKinds = {
     {"perception-inf", "perception at an infinite position (not_finite)"},
     {"perception-far", "perception 1e6 m outside the arena (out_of_arena)"},
     {"perception-oversized", "perception with 200 targets (oversized)"},
+    {"perception-bad-claim", "perception whose claim in short names target 999 (unknown_id)"},
     {"sensor-nan", "sensor frame with a NaN heading (not_finite)"},
     {"sensor-foreign", "well-formed sensor frame, not from the world (foreign_source)"},
     {"clock-foreign", "well-formed clock saying the run is over, not from the world (foreign_source)"},
@@ -195,8 +196,9 @@ int forge_main(int argc, char** argv) {
             claim_w->write(&m);
             ++written;
           };
-          const auto perception = [&](Vec2 pos, int n_targets) {
+          const auto perception = [&](Vec2 pos, int n_targets, int claimed = -1) {
             Perception pe;
+            pe.claim.target_id = claimed;
             pe.uav_id = victim;
             pe.tick = tick;
             pe.position = pos;
@@ -236,6 +238,7 @@ int forge_main(int argc, char** argv) {
           if (kinds.count("perception-inf")) perception(Vec2(inf, 0), 1);
           if (kinds.count("perception-far")) perception(Vec2(1e6, 1e6), 1);
           if (kinds.count("perception-oversized")) perception(Vec2(100, 100), 200);
+          if (kinds.count("perception-bad-claim")) perception(Vec2(100, 100), 1, 999);
           if (kinds.count("sensor-nan")) sensor(nan);
           if (kinds.count("sensor-foreign")) sensor(0.0);
           if (kinds.count("clock-foreign")) clock(roster_ids, true);

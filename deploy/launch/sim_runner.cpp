@@ -17,14 +17,12 @@ SimResult run_in_process(const Params& p, const std::string& out_dir) {
   std::map<int, agent::AgentCore> agents;
   for (int i = 0; i < p.uav.count; ++i) agents.emplace(mission_id(i), agent::AgentCore(mission_id(i), p));
   std::map<int, Perception> perceptions;  // of the previous tick
-  std::map<int, Claim> claims;
   std::map<int, Bid> bids;
   while (!w.finished()) {
     const std::vector<SensorFrame> frames = w.sense();
     const std::vector<int> live = w.live_ids();
     std::map<int, Command> cmds;
     std::map<int, Perception> next_perceptions;
-    std::map<int, Claim> next_claims;
     std::map<int, Bid> next_bids;
     for (const SensorFrame& f : frames) {
       if (is_target_id(f.uav_id)) {
@@ -36,19 +34,15 @@ SimResult run_in_process(const Params& p, const std::string& out_dir) {
       in.live_ids = live;
       for (const auto& [id, pe] : perceptions)
         if (id != f.uav_id) in.peer_perceptions.push_back(pe);
-      for (const auto& [id, c] : claims)
-        if (id != f.uav_id) in.peer_claims.push_back(c);
       for (const auto& [id, b] : bids)
         if (id != f.uav_id) in.peer_bids.push_back(b);
       const agent::DecisionOutput out = agents.at(f.uav_id).step(in);
       next_perceptions[f.uav_id] = out.perception;
-      next_claims[f.uav_id] = out.claim;
       if (out.has_bid) next_bids[f.uav_id] = out.bid;
       w.record_claim(out.claim);
       cmds[f.uav_id] = out.command;
     }
     perceptions = std::move(next_perceptions);
-    claims = std::move(next_claims);
     bids = std::move(next_bids);
     w.step(cmds);
   }

@@ -57,8 +57,13 @@ json to_json(const m::Perception& p) {
   for (const auto& t : p.targets())
     targets.push_back({{"target_id", t.target_id()}, {"stamp_tick", t.stamp_tick()},
                        {"position", vec(t.position())}, {"velocity", vec(t.velocity())}});
+  const auto& c = p.claim();
+  const json claim = {{"version", c.version()},     {"input_digest", c.input_digest()},
+                      {"allocation_digest", c.allocation_digest()}, {"target_id", c.target_id()},
+                      {"cluster", c.cluster()},     {"slot", c.slot()},
+                      {"cost", c.cost()}};
   return {{"uav_id", p.uav_id()}, {"tick", p.tick()}, {"position", vec(p.position())},
-          {"heading", p.heading()}, {"targets", targets}};
+          {"heading", p.heading()}, {"targets", targets}, {"claim", claim}};
 }
 
 json to_json(const m::Claim& c) {

@@ -87,7 +87,6 @@ struct MiniSwarm {
   std::map<int, Vec2> targets;  // fixed positions
   std::set<int> hidden;         // live targets nobody senses
   std::map<int, Perception> last_perception;
-  std::map<int, Claim> last_claim;
   std::map<int, Bid> last_bid;
   std::map<int, DecisionOutput> out;
   int64_t tick = 0;
@@ -108,7 +107,6 @@ struct MiniSwarm {
     for (const auto& [t, _] : targets) live_ids.push_back(t);
     std::sort(live_ids.begin(), live_ids.end());
     std::map<int, Perception> next_p;
-    std::map<int, Claim> next_c;
     std::map<int, Bid> next_b;
     for (int id : ids) {
       std::vector<Detection> tds, uds;
@@ -121,18 +119,14 @@ struct MiniSwarm {
       in.live_ids = live_ids;
       for (const auto& [o, pe] : last_perception)
         if (o != id) in.peer_perceptions.push_back(pe);
-      for (const auto& [o, c] : last_claim)
-        if (o != id) in.peer_claims.push_back(c);
       for (const auto& [o, b] : last_bid)
         if (o != id) in.peer_bids.push_back(b);
       out[id] = cores.at(id).step(in);
       next_p[id] = out[id].perception;
-      next_c[id] = out[id].claim;
       if (out[id].has_bid) next_b[id] = out[id].bid;
     }
     for (int id : ids) advance(pos[id], heading[id], out[id].command, p.time.dt);
     last_perception = std::move(next_p);
-    last_claim = std::move(next_c);
     last_bid = std::move(next_b);
     ++tick;
   }
@@ -155,7 +149,6 @@ TEST(DecisionAgreement, SameMessagesGiveSameAllocationAndDistinctSlots) {
   Vec2 target(100, 100);
   const Vec2 target_v(0.5, -0.2);
   std::optional<Perception> p1, p2, p3;
-  std::optional<Claim> k1, k2, k3;
 
   for (int64_t k = 0; k <= 30; ++k) {
     SCOPED_TRACE("tick " + std::to_string(k));
@@ -173,10 +166,6 @@ TEST(DecisionAgreement, SameMessagesGiveSameAllocationAndDistinctSlots) {
     if (p3) in1.peer_perceptions.push_back(*p3);
     if (p1) in2.peer_perceptions.push_back(*p1);
     if (p3) in2.peer_perceptions.push_back(*p3);
-    if (k2) in1.peer_claims.push_back(*k2);
-    if (k3) in1.peer_claims.push_back(*k3);
-    if (k1) in2.peer_claims.push_back(*k1);
-    if (k3) in2.peer_claims.push_back(*k3);
 
     const DecisionOutput o1 = c1.step(in1);
     const DecisionOutput o2 = c2.step(in2);
@@ -214,19 +203,14 @@ TEST(DecisionAgreement, SameMessagesGiveSameAllocationAndDistinctSlots) {
     // Publish, then move (the UAVs with their commands, the target on its own).
     p1 = o1.perception;
     p2 = o2.perception;
-    k1 = o1.claim;
-    k2 = o2.claim;
     Perception s3;
     s3.uav_id = 3;
     s3.tick = k;
     s3.position = x3;
     s3.targets.push_back(TargetObservation{101, k, target + Vec2(0.1, 0.1), target_v});
+    // Its claim rides on its perception (ClaimSummary).
+    s3.claim.target_id = k == 0 ? -1 : 101;
     p3 = s3;
-    Claim cl3;
-    cl3.uav_id = 3;
-    cl3.tick = k;
-    cl3.target_id = k == 0 ? -1 : 101;
-    k3 = cl3;
     advance(x1, h1, o1.command, p.time.dt);
     advance(x2, h2, o2.command, p.time.dt);
     target += target_v * p.time.dt;
@@ -253,8 +237,6 @@ TEST(DecisionAgreement, DifferentInputsGiveDifferentInputDigests) {
   Perception stale = a0.perception;
   stale.position += Vec2(0.5, 0);  // not what uav 1 fused itself
   in2.peer_perceptions.push_back(stale);
-  in1.peer_claims.push_back(b0.claim);
-  in2.peer_claims.push_back(a0.claim);
   const DecisionOutput a1 = c1.step(in1);
   const DecisionOutput b1 = c2.step(in2);
   EXPECT_NE(a1.input_digest, b1.input_digest);
@@ -539,12 +521,8 @@ TEST_P(DecisionFuzz, RandomFramesGiveSaneCommands) {
       for (int j = 0; j < m; ++j)
         pe.targets.push_back(TargetObservation{101 + j, k - 1 - static_cast<int64_t>(rng.uniform() * 3),
                                                rpos(0), rvel(6)});
+      pe.claim.target_id = rng.uniform() < 0.3 ? -1 : 101 + static_cast<int>(rng.uniform() * 3);
       in.peer_perceptions.push_back(pe);
-      Claim cl;
-      cl.uav_id = pe.uav_id;
-      cl.tick = k - 1;
-      cl.target_id = rng.uniform() < 0.3 ? -1 : 101 + static_cast<int>(rng.uniform() * 3);
-      in.peer_claims.push_back(cl);
     }
     const DecisionOutput o = core.step(in);
     expect_sane(o, p, std::string(GetParam().name) + " tick " + std::to_string(k));
@@ -652,10 +630,13 @@ TEST(ConflictRule, ContestedSlotIsSettledTheSameWayByBoth) {
     DecisionInput in;
     in.frame = frame(id, 1, pos.at(id), 0.0, {det(101, target)});
     in.live_ids = {1, 2, 3, 101};
+    // The forged claims ride on the peers' perceptions, as claims do.
     for (const auto& [o, pe] : perceptions)
-      if (o != id) in.peer_perceptions.push_back(pe);
-    for (const Claim& c : forged)
-      if (c.uav_id != id) in.peer_claims.push_back(c);
+      if (o != id) {
+        Perception forged_pe = pe;
+        forged_pe.claim = summary_of(forged[static_cast<std::size_t>(o - 1)]);
+        in.peer_perceptions.push_back(forged_pe);
+      }
     // Its own previous claim is what it claimed itself: replace it by the forged one.
     AgentCore& core = cores.at(id);
     core.set_previous_claim_for_test(forged[static_cast<std::size_t>(id - 1)]);
@@ -789,7 +770,6 @@ TEST(DecisionLoss, SurvivorsReallocateWithinTwoPeriods) {
   ASSERT_GE(s.out[lost].claim.target_id, 0);
   s.ids.erase(std::find(s.ids.begin(), s.ids.end(), lost));
   s.last_perception.erase(lost);
-  s.last_claim.erase(lost);
   int agreed = -1;
   for (int k = 1; k <= 2 && agreed < 0; ++k) {
     s.step();

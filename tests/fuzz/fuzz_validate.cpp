@@ -126,6 +126,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const int n = in.ConsumeIntegralInRange<int>(0, 300);
   for (int j = 0; j < n && in.remaining_bytes() > 0; ++j)
     p.targets.push_back(TargetObservation{any_id(in), any_tick(in), any_vec(in), any_vec(in)});
+  p.claim.target_id = any_id(in);
+  p.claim.cluster = any_id(in);
+  p.claim.slot = in.ConsumeIntegralInRange<int>(-2, 300);
+  p.claim.cost = any_double(in);
   if (validate(p, e) == Reject::Ok) {
     require(is(e, p.uav_id, Role::Mission), "perception of a mission UAV");
     require(fin(p.position) && std::isfinite(p.heading) && in_arena(p.position, e), "finite pose in the arena");
@@ -135,6 +139,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       require(fin(t.position) && fin(t.velocity) && in_arena(t.position, e), "finite observation");
       require(t.stamp_tick <= p.tick, "observation not from the future");
     }
+    require(std::isfinite(p.claim.cost) && p.claim.slot >= -1 && p.claim.slot < 256, "finite claim in short");
+    require(p.claim.target_id == -1 || is(e, p.claim.target_id, Role::Target), "claimed target is a target");
+    require(p.claim.cluster == -1 || is(e, p.claim.cluster, Role::Target), "cluster key is a target");
     require(in_window(p.tick, e), "perception tick in the window");
   }
 #elif defined(FUZZ_sensor)

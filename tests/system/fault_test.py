@@ -386,6 +386,10 @@ def case_bad_samples():
             for needle in ("perception: not_finite", "out_of_arena", "oversized", "clock: foreign_source"):
                 if needle not in text:
                     run.fail(f"expected {name}'s rejection summary to include {needle!r}")
+            # A claim in short inside a perception naming an unknown target (perception-bad-claim).
+            if not re.search(r"perception:[^;\n]* unknown_id", text):
+                run.fail(f"expected {name}'s rejection summary to count perception unknown_id (a forged claim "
+                         f"inside a perception)")
     if "sensor: not_finite" not in lt.read(os.path.join(logs, "agent-2.log")) or \
             "foreign_source" not in lt.read(os.path.join(logs, "agent-2.log")):
         run.fail("expected agent 2 to reject the forged sensor frames (not_finite, foreign_source)")

@@ -163,6 +163,25 @@ TEST(Validate, Perception) {
   b = pe;
   b.uav_id = 77;
   EXPECT_EQ(validate(b, e), Reject::UnknownId);
+  // Its claim in short (ClaimSummary) gets the claim's checks.
+  b = pe;
+  b.claim.target_id = 101;
+  b.claim.cluster = 101;
+  b.claim.slot = 2;
+  b.claim.cost = 14.5;
+  EXPECT_EQ(validate(b, e), Reject::Ok);
+  Perception c = b;
+  c.claim.cost = kInf;
+  EXPECT_EQ(validate(c, e), Reject::NotFinite);
+  c = b;
+  c.claim.target_id = 999;
+  EXPECT_EQ(validate(c, e), Reject::UnknownId);
+  c = b;
+  c.claim.cluster = 3;  // a mission UAV as a cluster key
+  EXPECT_EQ(validate(c, e), Reject::WrongRole);
+  c = b;
+  c.claim.slot = 256;
+  EXPECT_EQ(validate(c, e), Reject::OutOfRange);
 }
 
 TEST(Validate, SensorFrame) {

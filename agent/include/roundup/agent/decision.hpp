@@ -27,8 +27,9 @@ namespace roundup::agent {
 struct DecisionInput {
   SensorFrame frame;                     ///< own frame of tick k
   std::vector<int> live_ids;             ///< UAVs the world integrates at tick k
-  std::vector<Perception> peer_perceptions;  ///< peers' latest (tick k-1 in lockstep)
-  std::vector<Claim> peer_claims;            ///< peers' latest (tick k-1 in lockstep)
+  /// Peers' latest (tick k-1 in lockstep), each with its claim of that tick
+  /// in short (Perception::claim): the claims the allocation hears.
+  std::vector<Perception> peer_perceptions;
   std::vector<Bid> peer_bids;                ///< method auction: peers' latest bids
 };
 
@@ -97,6 +98,11 @@ class AgentCore {
 /// one pin per contested slot, ordered by (cluster key, slot); every UAV
 /// that hears the same claims computes the same pins.
 std::vector<allocator::Pin> resolve_conflicts(const std::vector<Claim>& claims);
+
+/// The part of a claim that travels inside the perception, and back: a
+/// claim with only those fields (uav id and tick from the perception).
+ClaimSummary summary_of(const Claim& c);
+Claim claim_of(const Perception& p);
 
 /// Input digest: FNV-1a of the fused picture and of the pursuers' states.
 uint64_t input_digest(const allocator::FusedPicture& picture,

@@ -62,13 +62,28 @@ struct TargetObservation {
   Vec2 velocity{0, 0};
 };
 
-/// What one mission UAV perceives itself at a tick (not its fused picture).
+/// The part of a mission UAV's claim that its peers use (the whole claim
+/// goes to the world on roundup/claim; the peers read this copy inside the
+/// perception of the same tick).
+struct ClaimSummary {
+  uint32_t version = 0;
+  uint64_t input_digest = 0;
+  uint64_t allocation_digest = 0;
+  int target_id = -1;
+  int cluster = -1;  ///< key of its cluster: its smallest target id (-1 = none)
+  int slot = -1;
+  double cost = 0;
+};
+
+/// What one mission UAV perceives itself at a tick (not its fused picture),
+/// with its claim of that tick in short.
 struct Perception {
   int uav_id = 0;
   int64_t tick = 0;
   Vec2 position{0, 0};
   double heading = 0;
   std::vector<TargetObservation> targets;
+  ClaimSummary claim;
 };
 
 /// One mission UAV's allocation at a tick.

@@ -8,6 +8,7 @@
 #include "roundup/agent/control.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -289,25 +290,33 @@ namespace {
 // constant turn of 1.5 s at full speed is most of a loop of radius R_min and
 // comes back to where it started, so a UAV boxed in by a moving obstacle saw
 // no way out and stayed until it was hit; ours).
-double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
-                         const UavParams& up, const ArenaParams& arena,
-                         double turn_time = INFINITY) {
+// Several turn times at once (the continuations of one command): their
+// paths are the same until the first turn time, and a step whose position
+// equals an earlier branch's (bit for bit) takes that branch's distances, so
+// the result is, for each, exactly the plain roll-out's.
+template <std::size_t N>
+std::array<double, N> rollout_clearances(const ControlInput& in, double v, double omega, const ControlParams& cp,
+                                         const UavParams& up, const ArenaParams& arena,
+                                         const std::array<double, N>& turn_times) {
   const double dt = 0.1;
   const int steps = std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / dt)));
-  Vec2 x = in.position;
-  double th = in.heading;
-  double worst = INFINITY;
-  for (int s = 1; s <= steps; ++s) {
-    const double t = s * dt;
-    if (t <= turn_time + 1e-9) th += omega * dt;
-    x += v * dt * Vec2(std::cos(th), std::sin(th));
-    // The world keeps every UAV inside the arena: one pressing into a wall
-    // slides along it, and the roll-out must predict that slide.
-    x = Vec2(std::clamp(x.x(), up.radius, arena.width - up.radius),
-             std::clamp(x.y(), up.radius, arena.height - up.radius));
-    // Moving things may change course within the horizon (dynamic obstacles
-    // redraw their velocity, targets dodge): their clearance shrinks by a
-    // bound that grows with the look-ahead time.
+  struct Branch {
+    Vec2 x;
+    double th;
+    double th_done = NAN;  // the heading `dir` was computed for
+    Vec2 dir{0, 0};
+    double worst = INFINITY;
+  };
+  std::array<Branch, N> br;
+  for (auto& b : br) {
+    b.x = in.position;
+    b.th = in.heading;
+  }
+  // Moving things may change course within the horizon (dynamic obstacles
+  // redraw their velocity, targets dodge): their clearance shrinks by a
+  // bound that grows with the look-ahead time.
+  const auto nearest = [&](const Vec2& x, double t) {
+    double worst = INFINITY;
     for (const auto& o : in.obstacles) {
       const double unsure = o.velocity.squaredNorm() > 0 ? cp.obstacle_unsure * t : 0.0;
       worst = std::min(worst, (x - (o.position + o.velocity * t)).norm() - o.radius - up.radius - unsure);
@@ -316,12 +325,49 @@ double rollout_clearance(const ControlInput& in, double v, double omega, const C
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
     for (const auto& n : in.targets)
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
-    // The arena walls are virtual (the world keeps every UAV inside and only
-    // counts the contact): they are no collision, so they are not ranked
-    // here (doing so froze UAVs in corners); the law's wall term and braking
-    // cap keep UAVs off them.
+    return worst;
+  };
+  // The arena walls are virtual (the world keeps every UAV inside and only
+  // counts the contact): they are no collision, so they are not ranked here
+  // (doing so froze UAVs in corners); the law's wall term and braking cap
+  // keep UAVs off them.
+  std::array<double, N> step_min{};
+  for (int s = 1; s <= steps; ++s) {
+    const double t = s * dt;
+    for (std::size_t i = 0; i < N; ++i) {
+      Branch& b = br[i];
+      if (t <= turn_times[i] + 1e-9) b.th += omega * dt;
+      // The safety filter rolls out ~110 commands a tick (this is the
+      // agents' hottest code): cosine and sine again only when the heading
+      // changed, which gives the values of computing them every step (and
+      // from an earlier branch with the same heading).
+      if (!(b.th == b.th_done)) {
+        std::size_t j = 0;
+        while (j < i && !(br[j].th_done == b.th)) ++j;
+        b.dir = j < i ? br[j].dir : Vec2(std::cos(b.th), std::sin(b.th));
+        b.th_done = b.th;
+      }
+      b.x += v * dt * b.dir;
+      // The world keeps every UAV inside the arena: one pressing into a wall
+      // slides along it, and the roll-out must predict that slide.
+      b.x = Vec2(std::clamp(b.x.x(), up.radius, arena.width - up.radius),
+                 std::clamp(b.x.y(), up.radius, arena.height - up.radius));
+      std::size_t same = i;
+      for (std::size_t j = 0; j < i && same == i; ++j)
+        if (br[j].x.x() == b.x.x() && br[j].x.y() == b.x.y()) same = j;
+      step_min[i] = same < i ? step_min[same] : nearest(b.x, t);
+      b.worst = std::min(b.worst, step_min[i]);
+    }
   }
-  return worst;
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = br[i].worst;
+  return out;
+}
+
+double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
+                         const UavParams& up, const ArenaParams& arena,
+                         double turn_time = INFINITY) {
+  return rollout_clearances<1>(in, v, omega, cp, up, arena, {turn_time})[0];
 }
 
 // A hovering unicycle cannot turn (|omega| <= v / r_min): once a moving
@@ -472,8 +518,13 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   constexpr double kSlackTol = -1e-9;
   const double turn_floor = 0.25 * cp.safety_margin;
   const bool turnable_now = can_turn_round(in, in.position, in.heading, up, turn_floor);
-  const auto clearance = [&](double v, double w) {
-    double c = rollout_clearance(in, v, w, cp, up, arena);
+  // Hovering (v = 0) stays put whatever omega is, so its clearance is
+  // computed once per call (it is asked for up to 11 times).
+  double hover_clear = NAN;
+  // `rolled`: the constant-turn roll-out's clearance, when already known.
+  const auto clearance = [&](double v, double w, double rolled = NAN) {
+    if (v <= 0.0 && !std::isnan(hover_clear)) return hover_clear;
+    double c = std::isnan(rolled) ? rollout_clearance(in, v, w, cp, up, arena) : rolled;
     if (v <= 0.0 && cp.hover_horizon > cp.safety_horizon) c = std::min(c, hover_clearance(in, cp, up));
     // A step into a pose from which it could never turn round ranks below
     // every command of the first two tiers. Note: a turning command is then
@@ -485,6 +536,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
       if (!can_turn_round(in, p1, in.heading + w * in.step_dt, up, turn_floor)) c = std::min(c, turn_floor - 1e-3);
     }
+    if (v <= 0.0) hover_clear = c;
     return c;
   };
   if (step_slack(in, cmd.v, cp, up, arena) >= kSlackTol && clearance(cmd.v, cmd.omega) >= cp.safety_margin)
@@ -549,9 +601,15 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       // The command of this tick is (v, w) whatever follows; it is rated by
       // its best continuation (turning all along, or turning 0.5 s / 1 s
       // then straight), since the UAV re-plans every tick.
-      double clear = clearance(v, w);
-      if (iw != 0 && v > 0.0)
-        for (double tt : {0.5, 1.0}) clear = std::max(clear, rollout_clearance(in, v, w, cp, up, arena, tt));
+      double clear;
+      if (iw != 0 && v > 0.0) {
+        const std::array<double, 3> r =
+            rollout_clearances<3>(in, v, w, cp, up, arena, {INFINITY, 0.5, 1.0});
+        clear = clearance(v, w, r[0]);
+        for (std::size_t i = 1; i < 3; ++i) clear = std::max(clear, r[i]);
+      } else {
+        clear = clearance(v, w);
+      }
       // Closest to what the law wanted: the velocity after a quarter of the
       // horizon against the desired one.
       const double th = in.heading + w * cp.safety_horizon * 0.25;

@@ -56,7 +56,27 @@ struct Child {
   double cpu_s = 0;
   long max_rss_kb = 0;
   std::string sched;  // its scheduling policy, as the kernel reported it once the run had started
+  double cpu_at_run_s = -1;  // its CPU time when the first status came (start-up done), -1 = unknown
+  double cpu_at_end_s = -1;  // ... when the status said the mission ended (before the outputs are written)
 };
+
+// CPU time of a running process so far, all its threads (the kernel's
+// per-thread run time in /proc/PID/task/*/schedstat, ns), -1 if it is gone.
+double cpu_so_far_s(pid_t pid) {
+  std::error_code ec;
+  const fs::path tasks = fs::path("/proc") / std::to_string(pid) / "task";
+  double ns = 0;
+  bool any = false;
+  for (const auto& t : fs::directory_iterator(tasks, ec)) {
+    std::ifstream f(t.path() / "schedstat");
+    double run_ns = 0;
+    if (f >> run_ns) {
+      ns += run_ns;
+      any = true;
+    }
+  }
+  return any ? ns * 1e-9 : -1.0;
+}
 
 // The name of a process's scheduling policy (--sched), "" if it is gone.
 std::string sched_name(pid_t pid) {
@@ -419,6 +439,7 @@ int launch(const LaunchOptions& opt) {
   // 4. Supervise until the world exits (or Ctrl-C), injecting the faults.
   const bool tty = isatty(2);
   double first_status_s = -1;
+  int64_t first_status_tick = -1, end_status_tick = -1;
   Status last;
   bool have_status = false;
   bool crashed = false;
@@ -488,8 +509,17 @@ int launch(const LaunchOptions& opt) {
       have_status = true;
       if (first_status_s < 0) {
         first_status_s = std::chrono::duration<double>(steady::now() - t_launch).count();
+        first_status_tick = last.tick;
         for (auto& c : children)
-          if (c.running) c.sched = sched_name(c.pid);
+          if (c.running) {
+            c.sched = sched_name(c.pid);
+            c.cpu_at_run_s = cpu_so_far_s(c.pid);
+          }
+      }
+      if (end_status_tick < 0 && (last.state == MissionState::Succeeded || last.state == MissionState::Failed)) {
+        end_status_tick = last.tick;
+        for (auto& c : children)
+          if (c.running) c.cpu_at_end_s = cpu_so_far_s(c.pid);
       }
     }
     if (clock_r) {
@@ -670,6 +700,26 @@ int launch(const LaunchOptions& opt) {
     std::printf("  lockstep ticks per second: %.0f\n", bench["ticks_per_second"].get<double>());
     std::printf("  discovery (world start -> every process ready): %.3f s\n", bench["discovery_s"].get<double>());
     std::printf("  launch -> first status: %.3f s\n", first_status_s);
+    // CPU per tick of the run itself (start-up left out): for the same
+    // scenario it is the same work on any machine, so a figure well above
+    // the usual one says the host was contended (docs/benchmarks.md).
+    // From the first status to the last (the outputs the world writes after
+    // the run are not in it).
+    double run_cpu = 0;
+    bool cpu_known = first_status_tick >= 0 && end_status_tick > first_status_tick;
+    for (const auto& c : children) {
+      if (c.replaced || c.injected) continue;
+      if (c.cpu_at_run_s < 0 || c.cpu_at_end_s < 0) cpu_known = false;
+      else run_cpu += c.cpu_at_end_s - c.cpu_at_run_s;
+    }
+    const int64_t run_ticks = end_status_tick - first_status_tick;
+    if (cpu_known && run_ticks > 0) {
+      bench["cpu_ms_per_tick"] = 1000.0 * run_cpu / static_cast<double>(run_ticks);
+      bench["cpu_ticks"] = {first_status_tick, end_status_tick};
+      std::printf("  CPU per tick while running, all processes: %.2f ms (ticks %lld-%lld)\n",
+                  bench["cpu_ms_per_tick"].get<double>(), static_cast<long long>(first_status_tick),
+                  static_cast<long long>(first_status_tick + run_ticks));
+    }
     std::printf("  %-12s %10s %14s\n", "process", "CPU (s)", "peak RSS (MB)");
     double max_rss = 0;
     for (const auto& c : children) {

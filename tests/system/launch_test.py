@@ -462,6 +462,16 @@ def case_bench():
                 run.fail(f"expected {p['name']} to run with policy {policy!r}, the kernel said {p.get('sched')!r}")
             if not (p.get("cpu_s", 0) > 0 and 1 < p.get("max_rss_mb", 0) < 1000):
                 run.fail(f"expected a CPU time and a peak RSS for {p['name']}, got {p}")
+        # CPU per tick of the run alone (first to last status): positive, and no more than all the CPU the
+        # processes used, start-up and outputs included.
+        cpt, span = b.get("cpu_ms_per_tick"), b.get("cpu_ticks")
+        total_ms = 1000 * sum(p.get("cpu_s", 0) for p in procs)
+        if not (isinstance(cpt, (int, float)) and isinstance(span, list) and len(span) == 2 and span[1] > span[0]
+                and 0 < cpt * (span[1] - span[0]) <= total_ms):
+            run.fail(f"expected cpu_ms_per_tick > 0 over cpu_ticks [first, last] within the processes' "
+                     f"{total_ms:.0f} ms of CPU in {path}, got {cpt} over {span}")
+        if "CPU per tick while running" not in run.stdout():
+            run.fail("expected the CPU per tick line in the benchmark table on stdout")
         if f"scheduling {policy}" not in run.stdout() or "lockstep ticks per second" not in run.stdout():
             run.fail(f"expected the benchmark table (scheduling {policy}) on stdout")
 

@@ -7,6 +7,7 @@
 
 #include "base64.hpp"
 #include "roundup.h"
+#include "roundup/common/dds_convert.hpp"
 #include "roundupTypeObject.h"
 #include "tap.hpp"
 #include "tools.hpp"
@@ -99,6 +100,41 @@ TEST(Cdr, ASerializedSampleDeserializesToTheSameSample) {
   msg::Claim back;
   ASSERT_TRUE(ts->deserialize(&payload, &back));
   EXPECT_EQ(sample_to_json(dds::TopicKind::Claim, &back), sample_to_json(dds::TopicKind::Claim, &c));
+}
+
+// The claim in short that rides on a perception (how agents hear each
+// other's claims) survives the wire: to_msg, CDR, from_msg, and the JSON
+// the tools print names its fields.
+TEST(Cdr, APerceptionCarriesItsClaimInShort) {
+  registerroundupTypes();
+  Perception p;
+  p.uav_id = 4;
+  p.tick = 120;
+  p.position = Vec2(50, 60);
+  p.targets.push_back(TargetObservation{102, 119, Vec2(70, 80), Vec2(1, -1)});
+  p.claim = ClaimSummary{7, 0x1234567890abcdefULL, 0xfedcba0987654321ULL, 102, 101, 2, 17.25};
+  const msg::Perception m = dds::to_msg(p);
+  fdds::TypeSupport ts = dds::make_type_support(dds::TopicKind::Perception);
+  const std::vector<uint8_t> bytes = serialize(ts, &m);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), payload.data);
+  payload.length = static_cast<uint32_t>(bytes.size());
+  msg::Perception back_msg;
+  ASSERT_TRUE(ts->deserialize(&payload, &back_msg));
+  const Perception back = dds::from_msg(back_msg);
+  EXPECT_EQ(back.claim.version, 7u);
+  EXPECT_EQ(back.claim.input_digest, 0x1234567890abcdefULL);
+  EXPECT_EQ(back.claim.allocation_digest, 0xfedcba0987654321ULL);
+  EXPECT_EQ(back.claim.target_id, 102);
+  EXPECT_EQ(back.claim.cluster, 101);
+  EXPECT_EQ(back.claim.slot, 2);
+  EXPECT_EQ(back.claim.cost, 17.25);
+  ASSERT_EQ(back.targets.size(), 1u);
+  EXPECT_EQ(back.targets[0].target_id, 102);
+  const auto j = sample_to_json(dds::TopicKind::Perception, &back_msg);
+  EXPECT_EQ(j["claim"]["target_id"], 102);
+  EXPECT_EQ(j["claim"]["slot"], 2);
+  EXPECT_EQ(j["claim"]["cost"], 17.25);
 }
 
 }  // namespace

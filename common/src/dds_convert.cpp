@@ -106,8 +106,14 @@ Perception from_msg(const msg::Perception& m) {
   for (const auto& o : m.targets())
     p.targets.push_back(TargetObservation{o.target_id(), o.stamp_tick(), v2(o.position()), v2(o.velocity())});
   const msg::ClaimSummary& mc = m.claim();
-  p.claim = ClaimSummary{mc.version(), mc.input_digest(), mc.allocation_digest(), mc.target_id(),
-                         mc.cluster(),  mc.slot(),        mc.cost()};
+  // A writer whose Perception type has no `claim` yet (an older recording,
+  // another vendor's tool) leaves every field at zero: that is no claim, not
+  // a claim of target 0 (no UAV has id 0), which the edge would reject.
+  const bool absent = mc.version() == 0 && mc.input_digest() == 0 && mc.allocation_digest() == 0 &&
+                      mc.target_id() == 0 && mc.cluster() == 0 && mc.slot() == 0 && mc.cost() == 0.0;
+  if (!absent)
+    p.claim = ClaimSummary{mc.version(), mc.input_digest(), mc.allocation_digest(), mc.target_id(),
+                           mc.cluster(),  mc.slot(),        mc.cost()};
   return p;
 }
 

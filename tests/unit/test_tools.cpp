@@ -135,6 +135,15 @@ TEST(Cdr, APerceptionCarriesItsClaimInShort) {
   EXPECT_EQ(j["claim"]["target_id"], 102);
   EXPECT_EQ(j["claim"]["slot"], 2);
   EXPECT_EQ(j["claim"]["cost"], 17.25);
+
+  // A sample without the field (every member zero, as an older writer's
+  // arrives) reads as no claim, which the edge accepts.
+  msg::Perception old_msg = dds::to_msg(p);
+  old_msg.claim(msg::ClaimSummary{});
+  const Perception old = dds::from_msg(old_msg);
+  EXPECT_EQ(old.claim.target_id, -1);
+  EXPECT_EQ(old.claim.cluster, -1);
+  EXPECT_EQ(old.claim.slot, -1);
 }
 
 }  // namespace

@@ -21,6 +21,29 @@ msg::Detection det(const Detection& d) {
 }
 Detection det(const msg::Detection& m) { return Detection{m.uav_id(), v2(m.position()), v2(m.velocity())}; }
 
+// The fields a Claim and its ClaimSummary (inside a Perception) share, the
+// same names on both sides: one copy for both directions of both types.
+template <class M, class C>
+void put_claim_core(M& m, const C& c) {
+  m.version(c.version);
+  m.input_digest(c.input_digest);
+  m.allocation_digest(c.allocation_digest);
+  m.target_id(c.target_id);
+  m.cluster(c.cluster);
+  m.slot(c.slot);
+  m.cost(c.cost);
+}
+template <class C, class M>
+void get_claim_core(C& c, const M& m) {
+  c.version = m.version();
+  c.input_digest = m.input_digest();
+  c.allocation_digest = m.allocation_digest();
+  c.target_id = m.target_id();
+  c.cluster = m.cluster();
+  c.slot = m.slot();
+  c.cost = m.cost();
+}
+
 }  // namespace
 
 msg::SensorFrame to_msg(const SensorFrame& f) {
@@ -85,15 +108,7 @@ msg::Perception to_msg(const Perception& p) {
     o.velocity(v2(t.velocity));
     m.targets().push_back(o);
   }
-  const ClaimSummary& c = p.claim;
-  msg::ClaimSummary& mc = m.claim();
-  mc.version(c.version);
-  mc.input_digest(c.input_digest);
-  mc.allocation_digest(c.allocation_digest);
-  mc.target_id(c.target_id);
-  mc.cluster(c.cluster);
-  mc.slot(c.slot);
-  mc.cost(c.cost);
+  put_claim_core(m.claim(), p.claim);
   return m;
 }
 
@@ -111,9 +126,7 @@ Perception from_msg(const msg::Perception& m) {
   // a claim of target 0 (no UAV has id 0), which the edge would reject.
   const bool absent = mc.version() == 0 && mc.input_digest() == 0 && mc.allocation_digest() == 0 &&
                       mc.target_id() == 0 && mc.cluster() == 0 && mc.slot() == 0 && mc.cost() == 0.0;
-  if (!absent)
-    p.claim = ClaimSummary{mc.version(), mc.input_digest(), mc.allocation_digest(), mc.target_id(),
-                           mc.cluster(),  mc.slot(),        mc.cost()};
+  if (!absent) get_claim_core(p.claim, mc);
   return p;
 }
 
@@ -121,14 +134,8 @@ msg::Claim to_msg(const Claim& c) {
   msg::Claim m;
   m.uav_id(static_cast<uint16_t>(c.uav_id));
   m.tick(c.tick);
-  m.version(c.version);
-  m.input_digest(c.input_digest);
-  m.allocation_digest(c.allocation_digest);
-  m.target_id(c.target_id);
-  m.cluster(c.cluster);
-  m.slot(c.slot);
+  put_claim_core(m, c);
   m.slot_position(v2(c.slot_position));
-  m.cost(c.cost);
   m.escape_mode(c.escape_mode);
   m.conflicts_resolved(c.conflicts_resolved);
   m.auction_round(c.auction_round);
@@ -182,14 +189,8 @@ Claim from_msg(const msg::Claim& m) {
   Claim c;
   c.uav_id = m.uav_id();
   c.tick = m.tick();
-  c.version = m.version();
-  c.input_digest = m.input_digest();
-  c.allocation_digest = m.allocation_digest();
-  c.target_id = m.target_id();
-  c.cluster = m.cluster();
-  c.slot = m.slot();
+  get_claim_core(c, m);
   c.slot_position = v2(m.slot_position());
-  c.cost = m.cost();
   c.escape_mode = m.escape_mode();
   c.conflicts_resolved = m.conflicts_resolved();
   c.auction_round = m.auction_round();

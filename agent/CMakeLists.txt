@@ -6,7 +6,7 @@ target_include_directories(roundup_control PUBLIC include)
 target_link_libraries(roundup_control PUBLIC roundup_common)
 roundup_warnings(roundup_control)
 
-add_library(roundup_agent_core STATIC src/decision.cpp)
+add_library(roundup_agent_core STATIC src/decision.cpp src/search.cpp)
 target_include_directories(roundup_agent_core PUBLIC include)
 target_link_libraries(roundup_agent_core PUBLIC roundup_control roundup_allocator roundup_common)
 roundup_warnings(roundup_agent_core)

@@ -81,7 +81,10 @@ AgentCore::AgentCore(int uav_id, const Params& params)
       p_(params),
       bidder_(uav_id, allocator::AuctionParams{params.allocation.auction_epsilon,
                                                params.allocation.auction_max_rounds,
-                                               params.allocation.auction_release}) {}
+                                               params.allocation.auction_release}) {
+  if (p_.allocation.search_cell > 0)
+    coverage_.emplace(p_.arena, p_.allocation.search_cell, p_.uav.sensing_range);
+}
 
 allocator::Allocation AgentCore::allocate(const std::vector<PursuerState>& pursuers,
                                           const std::vector<TargetTrack>& tracks, int64_t tick,
@@ -143,11 +146,34 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
       // No target known to anyone, or a live target nobody senses and this
       // pursuer held back for it: sweep a rotating ring around the arena
       // centre (our choice; the paper assumes the targets are sensed).
-      const double t = static_cast<double>(frame.tick) * p_.time.dt;
-      const double a = 2.0 * kPi * (id_ - 1) / std::max(1, p_.uav.count) + p_.allocation.search_rate * t;
       in.has_goal = true;
-      in.goal = Vec2(p_.arena.width / 2, p_.arena.height / 2) +
-                p_.allocation.search_radius * Vec2(std::cos(a), std::sin(a));
+      if (coverage_) {
+        // The searchers (every pursuer without a slot, ascending id) split
+        // the least recently seen parts of the arena among them.
+        // Its own position is its frame's; before its first perception it
+        // is not among `pursuers` yet and searches as if it were the first.
+        std::vector<std::pair<int, Vec2>> searchers;
+        std::size_t own = 0;
+        bool listed = false;
+        for (const auto& s : pursuers) {
+          const allocator::Assignment* a = has_allocation_ ? A.find(s.id) : nullptr;
+          if (a && a->cluster >= 0) continue;
+          if (s.id == id_) {
+            own = searchers.size();
+            listed = true;
+          }
+          searchers.emplace_back(s.id, s.id == id_ ? frame.position : s.position);
+        }
+        if (!listed) searchers.insert(searchers.begin(), {id_, frame.position});
+        const auto goals = coverage_->goals(searchers, frame.tick, p_.time.dt, p_.uav.v_max,
+                                            p_.allocation.search_age_cap);
+        in.goal = goals[own];
+      } else {
+        const double t = static_cast<double>(frame.tick) * p_.time.dt;
+        const double a = 2.0 * kPi * (id_ - 1) / std::max(1, p_.uav.count) + p_.allocation.search_rate * t;
+        in.goal = Vec2(p_.arena.width / 2, p_.arena.height / 2) +
+                  p_.allocation.search_radius * Vec2(std::cos(a), std::sin(a));
+      }
     }
     return in;  // spare pursuer: hold position
   }
@@ -252,6 +278,11 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
             [](const Perception* a, const Perception* b) { return a->uav_id < b->uav_id; });
   for (const Perception* p : perceptions)
     for (const auto& obs : p->targets) picture_.offer(p->uav_id, obs);
+  if (coverage_) {
+    // Where the swarm has looked: every sensing disc it hears of, and its own.
+    for (const Perception* p : perceptions) coverage_->observe(p->position, p->tick);
+    coverage_->observe(in.frame.position, k);
+  }
   const auto timeout_ticks = static_cast<int64_t>(std::ceil(p_.allocation.track_timeout / p_.time.dt));
   picture_.expire(k, timeout_ticks);
   // Targets the world no longer integrates (landed) are dropped at once.

@@ -86,6 +86,7 @@ struct MiniSwarm {
   std::map<int, double> heading;
   std::map<int, Vec2> targets;  // fixed positions
   std::set<int> hidden;         // live targets nobody senses
+  double sensing_range = 0;     // > 0: a UAV senses the targets within this (0 = every one)
   std::map<int, Perception> last_perception;
   std::map<int, Bid> last_bid;
   std::map<int, DecisionOutput> out;
@@ -111,7 +112,8 @@ struct MiniSwarm {
     for (int id : ids) {
       std::vector<Detection> tds, uds;
       for (const auto& [t, tp] : targets)
-        if (!hidden.count(t)) tds.push_back(det(t, tp));
+        if (!hidden.count(t) && (sensing_range <= 0 || (tp - pos[id]).norm() <= sensing_range))
+          tds.push_back(det(t, tp));
       for (int o : ids)
         if (o != id) uds.push_back(det(o, pos[o]));
       DecisionInput in;
@@ -364,7 +366,8 @@ TEST(DecisionSinglePursuer, ClaimsTheTargetItSeesAndHeadsForItsSlot) {
 // No target known to anyone: the search ring.
 
 TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
-  const Params p = params(3, 1);
+  Params p = params(3, 1);
+  p.allocation.search_cell = 0;  // the ring, not the coverage search
   AgentCore c(2, p);
   const Vec2 centre(p.arena.width / 2, p.arena.height / 2);
   Vec2 x = centre + Vec2(5, 0);
@@ -418,6 +421,33 @@ TEST(DecisionSearch, SparePursuersSearchForATargetNobodySenses) {
   for (int id : s.ids) ++per_target[s.out[id].claim.target_id];
   EXPECT_EQ(per_target[-1], 0);
   EXPECT_EQ(per_target[103], 3);
+}
+
+// A target that stays in a corner nobody has looked at (dispersed-static
+// seed 10: it was never sensed in 60 s): the coverage search finds it, the
+// ring of search_radius around the centre never comes within sensing range.
+TEST(DecisionSearch, TheCoverageSearchFindsATargetInAFarCorner) {
+  std::vector<Vec2> starts;
+  for (int i = 0; i < 9; ++i) starts.push_back(Vec2(60 + 6.0 * (i % 3), 110 + 6.0 * (i / 3)));
+  const std::map<int, Vec2> targets{{101, Vec2(70, 130)}, {102, Vec2(40, 100)}, {103, Vec2(188, 12)}};
+  for (const double cell : {10.0, 0.0}) {
+    SCOPED_TRACE(cell > 0 ? "coverage search" : "search ring");
+    Params p = params(9, 3, Method::Hungarian);
+    p.allocation.search_cell = cell;
+    MiniSwarm s(p, starts, targets);
+    s.sensing_range = p.uav.sensing_range;
+    int64_t found = -1;
+    for (int k = 0; k < 600 && found < 0; ++k) {
+      s.step();
+      for (int id : s.ids)
+        if (s.cores.at(id).picture().has(103)) found = s.tick;
+    }
+    if (cell > 0) {
+      EXPECT_GE(found, 0) << "target 103 not found in 60 s";
+    } else {
+      EXPECT_EQ(found, -1) << "the ring was not expected to reach the corner";
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------

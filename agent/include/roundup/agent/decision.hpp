@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "roundup/agent/control.hpp"
+#include "roundup/agent/search.hpp"
 #include "roundup/allocator/allocation.hpp"
 #include "roundup/allocator/auction.hpp"
 #include "roundup/allocator/fusion.hpp"
@@ -89,6 +90,7 @@ class AgentCore {
   uint32_t conflicts_resolved_ = 0;                // of the last allocation
   Vec2 frame_position_{0, 0};                       // own position at this tick
   int search_reserve_ = 0;                          // pursuers held back to search (step 3)
+  std::optional<CoverageMap> coverage_;             // where the swarm has looked (allocation.search_cell > 0)
 };
 
 /// The conflict rule (DESIGN.md step 5, docs/design-notes.md): among the

@@ -170,11 +170,17 @@ struct AllocationParams {
   double lookahead = 0.5;    ///< s, targets are predicted this far ahead
   double slot_margin = 3.0;  ///< m, slots are kept this far inside the walls
   double track_timeout = 5.0;///< s, an unseen target's fused track is dropped after this
-  /// With no target known, UAV i of n heads for the point at angle
-  /// 2 pi i / n + search_rate * t on a ring of this radius around the arena
-  /// centre (a sweep, so that somebody senses the targets).
+  /// Searching (no target known, or a live target in nobody's picture):
+  /// 0 = no search at all. With search_cell 0, UAV i of n heads for the
+  /// point at angle 2 pi i / n + search_rate * t on a ring of this radius
+  /// around the arena centre; otherwise the coverage map (agent/search.hpp).
   double search_radius = 50.0;  ///< m
   double search_rate = 0.15;    ///< rad/s
+  /// m, cell of the coverage map the searchers explore (the least recently
+  /// seen cells, age minus travel time); 0 = the rotating ring above.
+  double search_cell = 10.0;
+  /// s, a cell's age counts up to this (never seen counts as this old).
+  double search_age_cap = 30.0;
   double auction_epsilon = 0.5; ///< m, method auction: minimum bid increment
   int auction_max_rounds = 30;  ///< method auction: rounds without quiescence before epsilon doubles
   double auction_release = 5.0; ///< m, method auction: a holder leaves its slot for one better by more than this

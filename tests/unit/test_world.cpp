@@ -520,6 +520,26 @@ TEST(Referee, HoldModeNeedsAllTargetsAtOnceAndLosesCaptures) {
   EXPECT_NEAR(j["capture_time"]["101"].get<double>(), 2.1, 1e-9);  // the first capture
 }
 
+// A target whose process is lost hovers until it is removed; the agents
+// drop it at once, so a ring round it is chance and is not a capture (seen
+// in system.faults.kill_target: pursuers passing a hovering lost target
+// "captured" it 1.2 s after it was lost). Once removed it no longer counts.
+TEST(Referee, ALostTargetIsNotCaptured) {
+  Params p = bare(3, 2);
+  p.runtime.lost_remove_after = 5.0;
+  World w(p);
+  const Vec2 c(60, 60);
+  w.set_pose(101, c, 0.0);
+  w.set_pose(102, Vec2(160, 160), 0.0);
+  ring(w, c, 10.0);
+  w.mark_lost(101, "killed");
+  for (int k = 0; k < 40; ++k) w.step(hover(w));
+  EXPECT_FALSE(w.status().targets.at(0).captured);
+  EXPECT_TRUE(events_of(w.take_new_events(), "capture").empty());
+  const json j = json::parse(w.summary_json());
+  EXPECT_TRUE(j["capture_time"]["101"].is_null());
+}
+
 TEST(Referee, LandModeRemovesCapturedTargetsOneByOne) {
   Params p = bare(3, 2);
   p.mission.on_capture = OnCapture::Land;

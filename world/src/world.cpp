@@ -804,7 +804,10 @@ void World::referee(int64_t now) {
   for (Body& t : bodies_) {
     if (t.role != Role::Target || !t.alive) continue;
     Impl::TargetRef& tr = im.targets[t.id];
-    if (enclosed(t.position, pursuers, radius, p_.mission.min_pursuers)) {
+    // A lost target (its process is gone; it hovers until removed) is not
+    // captured: the agents have dropped it, so an enclosure of it is chance.
+    const bool lost = im.lost_tick.count(t.id) > 0;
+    if (!lost && enclosed(t.position, pursuers, radius, p_.mission.min_pursuers)) {
       if (tr.enclosed_since < 0) tr.enclosed_since = now;
       const double held = static_cast<double>(now - tr.enclosed_since) * p_.time.dt;
       if (!tr.captured && held >= p_.time.t_hold - kEps) {

@@ -141,10 +141,12 @@ def main():
     w("- **The traditional method is not as hopeless as the paper says** on formation escape (the three "
       "targets stay within R_form of each other, so 'nearest target' spreads the pursuers reasonably); it "
       "fails as the paper says on dispersed escape.")
-    w("- **Collisions come from dynamic obstacles on the mixed maps** (they redraw their velocity every 2 s): "
-      "a unicycle that hovers cannot turn, and one squeezed between a static and a moving obstacle can lose "
-      "the race. The safety layer's hover, obstacle-uncertainty and escape rules took them from 41 to under "
-      "10 runs in 1200; they are not zero.")
+    w("- **Collisions are rare but not zero**, nearly all on the mixed maps: a unicycle that hovers cannot "
+      "turn, and one squeezed between a static and a moving obstacle (they redraw their velocity every 2 s) "
+      "can lose the race; the safety layer's escape rule, which frees pursuers stuck next to a static "
+      "obstacle, can also misjudge a noisy sensed gap (docs/design-notes.md, \"Open problems\"). The "
+      "hover, obstacle-uncertainty and escape rules and the 2.25 s horizon took them from 41 runs in 1200 "
+      "to a few; on 4800 paired runs about 3 in 1000.")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

@@ -144,8 +144,8 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
   if (!mine || mine->cluster < 0) {
     if ((picture_.empty() || search_reserve_ > 0) && p_.allocation.search_radius > 0) {
       // No target known to anyone, or a live target nobody senses and this
-      // pursuer held back for it: sweep a rotating ring around the arena
-      // centre (our choice; the paper assumes the targets are sensed).
+      // pursuer held back for it: search (our choice; the paper assumes the
+      // targets are sensed), on the coverage map or on the old ring.
       in.has_goal = true;
       if (coverage_) {
         // The searchers (every pursuer without a slot, ascending id) split

@@ -60,6 +60,8 @@ struct Range {
   }
 };
 
+constexpr double kMaxSearchCells = 10000;  // coverage map cells (allocation.search_cell)
+
 Range any_number() { return {}; }
 Range positive() { return {0.0, kInf, true, false}; }
 Range non_negative() { return {0.0, kInf, false, false}; }
@@ -845,6 +847,21 @@ std::vector<Rule> make_rules() {
          }
          return "";
        }});
+  // The coverage map has a cell per search_cell x search_cell of the arena,
+  // and each searcher scans it every tick: bounded, so that a tiny cell
+  // (or a huge arena) is an error, not a run that exhausts memory or time.
+  rules.push_back({{"allocation.search_cell", "arena.width", "arena.height"}, [](const Params& p) -> std::string {
+                     const double c = p.allocation.search_cell;
+                     if (c <= 0) return "";
+                     const double cells = std::ceil(p.arena.width / c) * std::ceil(p.arena.height / c);
+                     if (cells <= kMaxSearchCells) return "";
+                     std::ostringstream m;
+                     m << "allocation.search_cell = " << format_double(c) << ": gives " << std::llround(cells)
+                       << " cells over the " << format_double(p.arena.width) << " x "
+                       << format_double(p.arena.height) << " m arena, at most "
+                       << static_cast<long>(kMaxSearchCells) << " (use a larger cell)";
+                     return m.str();
+                   }});
   // A rough feasibility check: every body with its clearance must fit, with
   // room to spare, in the start square.
   rules.push_back(

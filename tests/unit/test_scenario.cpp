@@ -523,6 +523,14 @@ TEST(ScenarioError, RadiiMustBeOrdered) {
   EXPECT_NO_THROW(parse_scenario("control:\n  r1: 9.99\n", "s.yaml"));
 }
 
+TEST(ScenarioError, SearchCellMustNotGiveTooManyCells) {
+  EXPECT_EQ(parse_error("allocation:\n  search_cell: 1\n"),
+            "s.yaml: allocation.search_cell = 1: gives 40000 cells over the 200 x 200 m arena, at most 10000 "
+            "(use a larger cell)");
+  EXPECT_NO_THROW(parse_scenario("allocation:\n  search_cell: 2\n", "s.yaml"));
+  EXPECT_NO_THROW(parse_scenario("allocation:\n  search_cell: 0\n", "s.yaml"));  // the ring
+}
+
 TEST(ScenarioError, GroupSizesMustSumToTheTargetCount) {
   EXPECT_EQ(parse_error("target:\n  escape: group\n  groups: [2, 2]\n"),
             "s.yaml: target.groups = [2, 2]: sizes sum to 4, must sum to target.count (3)");

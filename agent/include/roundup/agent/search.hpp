@@ -1,7 +1,7 @@
 // Searching for targets nobody senses (ours; the paper assumes the targets
 // are sensed): a coverage map of when each cell of the arena was last inside
 // some mission UAV's sensing range, and the goals of the searching pursuers
-// on it (docs/design-notes.md "Searching for an unseen target").
+// on it (docs/design-notes.md "Coverage search").
 #pragma once
 
 #include <cstdint>

@@ -152,7 +152,7 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
         // the least recently seen parts of the arena among them.
         // Its own position is its frame's; before its first perception it
         // is not among `pursuers` yet and searches as if it were the first.
-        std::vector<std::pair<int, Vec2>> searchers;
+        std::vector<Vec2> searchers;
         std::size_t own = 0;
         bool listed = false;
         for (const auto& s : pursuers) {
@@ -162,9 +162,9 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
             own = searchers.size();
             listed = true;
           }
-          searchers.emplace_back(s.id, s.id == id_ ? frame.position : s.position);
+          searchers.push_back(s.id == id_ ? frame.position : s.position);
         }
-        if (!listed) searchers.insert(searchers.begin(), {id_, frame.position});
+        if (!listed) searchers.insert(searchers.begin(), frame.position);
         const auto goals = coverage_->goals(searchers, frame.tick, p_.time.dt, p_.uav.v_max,
                                             p_.allocation.search_age_cap);
         in.goal = goals[own];

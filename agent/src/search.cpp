@@ -25,25 +25,21 @@ void CoverageMap::observe(const Vec2& p, int64_t tick) {
   const double r2 = range_ * range_;
   for (int cy = y0; cy <= y1; ++cy)
     for (int cx = x0; cx <= x1; ++cx)
-      if ((centre(cx, cy) - p).squaredNorm() <= r2) {
-        int64_t& s = seen_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(cx)];
-        s = std::max(s, tick);
-      }
+      if ((centre(cx, cy) - p).squaredNorm() <= r2) seen_[index(cx, cy)] = std::max(seen_[index(cx, cy)], tick);
 }
 
 double CoverageMap::age(int cx, int cy, int64_t tick, double dt, double cap) const {
-  const int64_t s = seen_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(cx)];
+  const int64_t s = seen_[index(cx, cy)];
   if (s < 0) return cap;
   return std::min(cap, static_cast<double>(tick - s) * dt);
 }
 
-std::vector<Vec2> CoverageMap::goals(const std::vector<std::pair<int, Vec2>>& searchers, int64_t tick,
-                                     double dt, double speed, double age_cap) const {
+std::vector<Vec2> CoverageMap::goals(const std::vector<Vec2>& searchers, int64_t tick, double dt, double speed,
+                                     double age_cap) const {
   std::vector<Vec2> out;
   out.reserve(searchers.size());
   const double r2 = range_ * range_;
-  for (const auto& [id, pos] : searchers) {
-    (void)id;
+  for (const Vec2& pos : searchers) {
     double best = -std::numeric_limits<double>::infinity();
     Vec2 goal = pos;
     for (int cy = 0; cy < ny_; ++cy)

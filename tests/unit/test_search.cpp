@@ -61,7 +61,7 @@ TEST(CoverageMap, ASearcherHeadsForTheCellsNobodyHasSeen) {
     for (double y = 10; y <= 190; y += 20)
       if (!(x > 130 && y < 70)) m.observe(Vec2(x, y), 100);
   // Unseen now: cells farther than 60 m from every point observed from.
-  const auto goals = m.goals({{4, Vec2(40, 150)}}, 100, kDt, 10.0, 30.0);
+  const auto goals = m.goals({Vec2(40, 150)}, 100, kDt, 10.0, 30.0);
   ASSERT_EQ(goals.size(), 1u);
   EXPECT_GT(goals[0].x(), 150.0) << goals[0].transpose();
   EXPECT_LT(goals[0].y(), 50.0) << goals[0].transpose();
@@ -72,7 +72,7 @@ TEST(CoverageMap, ASearcherHeadsForTheCellsNobodyHasSeen) {
 // the first one's goal already covers.
 TEST(CoverageMap, SearchersSplitTheArena) {
   CoverageMap m(arena200(), 10.0, 60.0);
-  const auto goals = m.goals({{1, Vec2(100, 100)}, {2, Vec2(102, 100)}, {3, Vec2(30, 30)}}, 0, kDt, 10.0, 30.0);
+  const auto goals = m.goals({Vec2(100, 100), Vec2(102, 100), Vec2(30, 30)}, 0, kDt, 10.0, 30.0);
   ASSERT_EQ(goals.size(), 3u);
   EXPECT_LT((goals[0] - Vec2(100, 100)).norm(), 10.0);
   EXPECT_GT((goals[1] - goals[0]).norm(), 60.0);
@@ -80,7 +80,7 @@ TEST(CoverageMap, SearchersSplitTheArena) {
   EXPECT_GT((goals[2] - goals[1]).norm(), 60.0);
   EXPECT_LT((goals[2] - Vec2(30, 30)).norm(), 10.0);
   // Same map, same searchers: same goals.
-  const auto again = m.goals({{1, Vec2(100, 100)}, {2, Vec2(102, 100)}, {3, Vec2(30, 30)}}, 0, kDt, 10.0, 30.0);
+  const auto again = m.goals({Vec2(100, 100), Vec2(102, 100), Vec2(30, 30)}, 0, kDt, 10.0, 30.0);
   for (std::size_t i = 0; i < goals.size(); ++i) EXPECT_EQ(goals[i], again[i]);
 }
 
@@ -98,7 +98,7 @@ TEST(CoverageMap, AgeIsWeighedAgainstTravelTime) {
     for (int cx = 0; cx < m.columns(); ++cx)
       if (cx != 15) m.observe(m.centre(cx, 0), now - 100);
     m.observe(m.centre(15, 0), now - 100 - static_cast<int64_t>(older_by / kDt));
-    const auto g = m.goals({{1, m.centre(5, 0)}}, now, kDt, 10.0, 60.0);
+    const auto g = m.goals({m.centre(5, 0)}, now, kDt, 10.0, 60.0);
     ASSERT_EQ(g.size(), 1u);
     EXPECT_EQ(g[0], m.centre(far_wins ? 15 : 5, 0)) << "cell 15 older by " << older_by << " s";
   }

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "roundup/common/params.hpp"
@@ -26,14 +25,14 @@ class CoverageMap {
   /// `cap`).
   double age(int cx, int cy, int64_t tick, double dt, double cap) const;
 
-  /// Goals of the searchers (id, position), in the order given (ascending
-  /// id): each takes the cell of the highest age minus travel time
-  /// (age capped at `age_cap`, travel at `speed`), and the cells within
-  /// sensing range of the goals taken before it are left to those searchers.
-  /// Every UAV with the same map and the same searchers computes the same
-  /// goals.
-  std::vector<Vec2> goals(const std::vector<std::pair<int, Vec2>>& searchers, int64_t tick, double dt,
-                          double speed, double age_cap) const;
+  /// Goals of the searchers at these positions, in the order given (the
+  /// callers give them by ascending id): each takes the cell of the highest
+  /// age minus travel time (age capped at `age_cap`, travel at `speed`), and
+  /// the cells within sensing range of the goals taken before it are left
+  /// to those searchers. Every UAV with the same map and the same searchers
+  /// computes the same goals.
+  std::vector<Vec2> goals(const std::vector<Vec2>& searchers, int64_t tick, double dt, double speed,
+                          double age_cap) const;
 
   int columns() const { return nx_; }
   int rows() const { return ny_; }
@@ -43,7 +42,10 @@ class CoverageMap {
   double cell_;
   double range_;
   int nx_, ny_;
-  std::vector<int64_t> seen_;  // tick a cell was last seen, -1 = never
+  std::vector<int64_t> seen_;  // tick a cell was last seen, -1 = never, row by row
+  std::size_t index(int cx, int cy) const {
+    return static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(cx);
+  }
 };
 
 }  // namespace roundup::agent

@@ -165,6 +165,9 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
           searchers.push_back(s.id == id_ ? frame.position : s.position);
         }
         if (!listed) searchers.insert(searchers.begin(), frame.position);
+        // A searcher's goal depends only on those before it: the later ones
+        // need not be computed.
+        searchers.resize(own + 1);
         const auto goals = coverage_->goals(searchers, frame.tick, p_.time.dt, p_.uav.v_max,
                                             p_.allocation.search_age_cap);
         in.goal = goals[own];

@@ -539,7 +539,10 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     if (v <= 0.0) hover_clear = c;
     return c;
   };
-  if (step_slack(in, cmd.v, cp, up, arena) >= kSlackTol && clearance(cmd.v, cmd.omega) >= cp.safety_margin)
+  // Under a committed turn the law's command stands only if it turns that way.
+  const bool turns_as_committed = in.turn_commit == 0 || cmd.omega * in.turn_commit > 0.0;
+  if (turns_as_committed && step_slack(in, cmd.v, cp, up, arena) >= kSlackTol &&
+      clearance(cmd.v, cmd.omega) >= cp.safety_margin)
     return cmd;
   // Two tiers: commands that keep the full margin; if there is none (the
   // UAV is already inside it), commands that keep a quarter of it, so that
@@ -547,6 +550,8 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // unicycle cannot turn; if there is none again, the one with the largest
   // clearance.
   UnicycleCommand best = cmd, relaxed = cmd, safest = cmd, least_bad = {0.0, 0.0}, relaxed_moving = cmd;
+  UnicycleCommand committed = cmd;  // the best safe moving one turning the committed way
+  double committed_rank = -INFINITY;
   double best_cost = INFINITY, relaxed_cost = INFINITY, safest_clear = -INFINITY, relaxed_moving_cost = INFINITY;
   int first_tier_moving = 0;
   double least_bad_slack = -INFINITY;
@@ -615,6 +620,15 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       const double th = in.heading + w * cp.safety_horizon * 0.25;
       const double cost = (v * Vec2(std::cos(th), std::sin(th)) - desired).norm();
       if (clear >= cp.safety_margin && v > 0.0) ++first_tier_moving;
+      if (in.turn_commit != 0 && clear >= cp.safety_margin && v > 0.0 && iw * in.turn_commit > 0) {
+        // The sharpest turn first (the turn rate decides how soon it points
+        // where the law wants), then the fastest.
+        const double rank = std::abs(w) * 100.0 + v;
+        if (rank > committed_rank) {
+          committed_rank = rank;
+          committed = {v, w};
+        }
+      }
       if (clear >= cp.safety_margin && cost < best_cost) {
         best_cost = cost;
         best = {v, w};
@@ -637,6 +651,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     }
   }
   if (changed) *changed = true;
+  if (in.turn_commit != 0 && std::isfinite(committed_rank)) return committed;
   // Hovering as the only command that keeps the full margin, while the law
   // wants to move: a unicycle that hovers cannot turn, so it would stay
   // there for good (a UAV stopped nose-first before an obstacle whose only
@@ -648,6 +663,39 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   if (std::isfinite(best_cost)) return best;
   if (std::isfinite(relaxed_cost)) return relaxed;
   return std::isfinite(safest_clear) ? safest : least_bad;
+}
+
+int TurnCommitment::before(double heading_error, double desired_speed, const ControlParams& cp,
+                           double dt) {
+  dt_ = dt;
+  if (cp.turn_after <= 0.0) {
+    side_ = 0;
+    hovered_ = 0.0;
+    return 0;
+  }
+  if (side_ != 0) {
+    committed_ += dt;
+    // 1e-9: the times are sums of ticks, compared with multiples of one
+    if (std::abs(heading_error) < kAligned || committed_ >= kMaxTime - 1e-9 ||
+        desired_speed <= cp.hover_below) {
+      side_ = 0;
+      committed_ = 0.0;
+    }
+  }
+  if (side_ == 0 && hovered_ >= cp.turn_after - 1e-9 && std::abs(heading_error) > kAligned) {
+    side_ = heading_error >= 0.0 ? -1 : 1;  // the long way round
+    committed_ = 0.0;
+    hovered_ = 0.0;
+  }
+  return side_;
+}
+
+void TurnCommitment::after(const UnicycleCommand& cmd, double desired_speed, const ControlParams& cp) {
+  if (cp.turn_after <= 0.0) return;
+  const bool hovering = cmd.v <= 0.0;
+  // No safe command turned the committed way: the other way next tick.
+  if (side_ != 0 && hovering) side_ = -side_;
+  hovered_ = (hovering && desired_speed > cp.hover_below) ? hovered_ + dt_ : 0.0;
 }
 
 UnicycleCommand compute_command(const ControlInput& in, const ControlParams& cp,

@@ -360,7 +360,7 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   out.allocation = allocation_;
 
   // Control with its own frame of tick k.
-  const ControlInput ci = control_input(in.frame, pursuers);
+  ControlInput ci = control_input(in.frame, pursuers);
   out.terms = compute_terms(ci, p_.control, p_.uav, p_.arena);
   Vec2 desired = out.terms.total;
   if (p_.control.smoothing) {
@@ -373,7 +373,10 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
       desired = bezier_point({desired_history_[0], desired_history_[1], desired_history_[2]}, 0.5);
   }
   const UnicycleCommand nominal = to_unicycle(desired, in.frame.heading, out.terms.speed_cap, p_.uav, p_.control);
+  const double heading_error = wrap_angle(std::atan2(desired.y(), desired.x()) - in.frame.heading);
+  ci.turn_commit = turn_.before(heading_error, desired.norm(), p_.control, p_.time.dt);
   const UnicycleCommand cmd = safety_filter(ci, nominal, desired, p_.control, p_.uav, p_.arena, &out.safety_override);
+  turn_.after(cmd, desired.norm(), p_.control);
   out.command = Command{id_, k, cmd.v, cmd.omega};
   last_v_ = cmd.v;
 

@@ -521,6 +521,8 @@ std::vector<Field> make_fields() {
             "how far a dynamic obstacle may deviate from its sensed velocity within the roll-out"),
       field(control, "unstick", &C::unstick, "",
             "when only hovering keeps the full margin (or obeys the one-step rule) but the law wants to move, move within a quarter of the margin (or let a neighbour gap shrink to 0.9 of it); when hovering itself is unsafe, let gaps shrink to a quarter (static obstacles) / half (neighbours) of the margin to escape"),
+      field(control, "turn_after", &C::turn_after, non_negative(), "s",
+            "a UAV that has hovered this long while the law wants it to move, its desired direction more than 60 deg off its heading, commits to turning the long way round until it points within 60 deg of it (at most 8 s); 0 = off"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),
       field(allocation, "r_form", &A::r_form, positive(), "m",

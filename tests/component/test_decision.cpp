@@ -363,6 +363,46 @@ TEST(DecisionSinglePursuer, ClaimsTheTargetItSeesAndHeadsForItsSlot) {
 }
 
 // ---------------------------------------------------------------------------
+// A pursuer hovering next to a static obstacle with its slot behind it
+// (dispersed-mixed seed 28, UAV 6, 2026-12-17: hovered for the last 44 s,
+// and its target was never captured): the committed turn (control.turn_after)
+// takes it the long way round and on to its slot; without it, it stays.
+
+double distance_to_slot_after(double turn_after, double seconds) {
+  Params p = params(1, 1);
+  p.control.turn_after = turn_after;
+  AgentCore c(1, p);
+  const Vec2 target(16, 180);
+  ObstacleDetection ob;
+  ob.obstacle_id = 1;
+  ob.position = Vec2(77.96, 117.24);
+  ob.radius = 10.0;
+  Vec2 x(93.06, 117.98);
+  double h = -134.0 * kPi / 180.0;
+  DecisionInput in;
+  in.live_ids = live(1, 1);
+  Vec2 slot(0, 0);
+  double closest_to_obstacle = 1e9;
+  for (int64_t k = 0; k < static_cast<int64_t>(seconds / p.time.dt); ++k) {
+    in.frame = frame(1, k, x, h, {det(101, target)});
+    in.frame.obstacles = {ob};
+    const DecisionOutput o = c.step(in);
+    slot = o.claim.slot_position;
+    advance(x, h, o.command, p.time.dt);
+    closest_to_obstacle = std::min(closest_to_obstacle, (x - ob.position).norm() - ob.radius - p.uav.radius);
+  }
+  EXPECT_GT(closest_to_obstacle, 0.0) << "it hit the obstacle";
+  return (x - slot).norm();
+}
+
+TEST(DecisionUnstick, ACommittedTurnTakesAHoveringPursuerRoundAnObstacleToItsSlot) {
+  // The slot is about 88 m away: at 10 m/s, after the turn and the detour,
+  // 30 s is ample; hovering, it stays 88 m away.
+  EXPECT_GT(distance_to_slot_after(0.0, 30.0), 80.0);
+  EXPECT_LT(distance_to_slot_after(2.0, 30.0), 5.0);
+}
+
+// ---------------------------------------------------------------------------
 // No target known to anyone: the search ring.
 
 TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {

@@ -734,5 +734,154 @@ TEST(SafetyFilter, StepRuleHoldsForTheWorldsHeadingPerturbation) {
   for (double turn : {-dth, 0.0, dth}) EXPECT_GE(gap_after(c.v, turn), gap0 - 1e-9) << "turn " << turn;
 }
 
+// Seen in dispersed-mixed seed 28 (2026-12-17): UAV 6 hovers 4.2 m (surface
+// gap) east of a static obstacle, heading -134 deg, its slot 88 m away at
+// 141 deg, behind the obstacle. The short way round (right) meets the
+// obstacle; the long way (left) is safe but points away from the slot at
+// first, so it ranks below hovering: it hovered for the last 44 s of the run.
+ControlInput stuck_east_of_an_obstacle() {
+  ControlInput in;
+  in.position = Vec2(93.06, 117.98);
+  in.heading = -134.0 * kPi / 180.0;
+  in.step_dt = 0.1;
+  in.obstacles = {ObstacleView{Vec2(77.96, 117.24), Vec2(0, 0), 10.0}};
+  return in;
+}
+
+TEST(SafetyFilter, HoversWithItsGoalBehindAnObstacleUnlessATurnIsCommitted) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in = stuck_east_of_an_obstacle();
+  const Vec2 desired = 10.0 * Vec2(std::cos(141.0 * kPi / 180.0), std::sin(141.0 * kPi / 180.0));
+  const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
+  ASSERT_LT(nominal.omega, 0.0);  // the law turns the short way (right)
+  EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);  // the deadlock
+  in.turn_commit = 1;  // left, the long way
+  const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
+  ASSERT_GT(c.v, 0.0);
+  EXPECT_GT(c.omega, 0.0);
+  EXPECT_LE(c.omega, c.v / up.r_min + 1e-12);
+  // Held, the turn is a full circle of radius v / omega >= R_min: it keeps
+  // the margin from the obstacle all the way round (the left circle's
+  // centre is 18.8 m from the obstacle's: 18.8 - 5 - 10 - 1 = 2.8 m > 2 m).
+  Vec2 x = in.position;
+  double th = in.heading, worst = 1e9;
+  for (int s = 1; s <= 200; ++s) {
+    th += c.omega * 0.1;
+    x += c.v * 0.1 * Vec2(std::cos(th), std::sin(th));
+    worst = std::min(worst, (x - in.obstacles[0].position).norm() - 10.0 - up.radius);
+  }
+  EXPECT_GE(worst, cp.safety_margin);
+  // A committed turn the other way is not safe here: no moving command
+  // turns right, and the filter falls back to its ordinary choice.
+  in.turn_commit = -1;
+  EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
+}
+
+TEST(SafetyFilter, TheLawsOwnCommandStandsWhenItTurnsTheCommittedWay) {
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  const UnicycleCommand nominal{8.0, 1.0};
+  in.turn_commit = 1;
+  bool changed = true;
+  const UnicycleCommand c = safety_filter(in, nominal, Vec2(0, 8), cp, up, arena, &changed);
+  EXPECT_FALSE(changed);
+  EXPECT_EQ(c.v, 8.0);
+  EXPECT_EQ(c.omega, 1.0);
+  // turning the other way, it is replaced by the sharpest left turn
+  in.turn_commit = -1;
+  const UnicycleCommand r = safety_filter(in, nominal, Vec2(0, 8), cp, up, arena, &changed);
+  EXPECT_TRUE(changed);
+  EXPECT_LT(r.omega, 0.0);
+  EXPECT_NEAR(r.omega, -r.v / up.r_min, 1e-12);
+  EXPECT_EQ(r.v, up.v_max);
+}
+
+// ---------------------------------------------------------------- committed turn
+
+TEST(TurnCommitment, CommitsTheLongWayAfterHoveringTurnAfter) {
+  ControlParams cp;  // turn_after 2 s, hover_below 0.5 m/s
+  TurnCommitment t;
+  const double right = -1.5;  // the desired direction 86 deg to the right
+  for (int k = 0; k < 20; ++k) {  // 20 ticks of 0.1 s hovering: 2 s
+    EXPECT_EQ(t.before(right, 5.0, cp, 0.1), 0) << "tick " << k;
+    t.after({0.0, 0.0}, 5.0, cp);
+  }
+  EXPECT_EQ(t.before(right, 5.0, cp, 0.1), 1);  // left: the long way round
+  t.after({10.0, 2.0}, 5.0, cp);
+  EXPECT_EQ(t.before(-2.5, 5.0, cp, 0.1), 1);  // still turning
+  t.after({10.0, 2.0}, 5.0, cp);
+  // the heading comes round to within 60 deg of the desired direction: done
+  EXPECT_EQ(t.before(0.9, 5.0, cp, 0.1), 0);
+}
+
+TEST(TurnCommitment, OnlyHoveringThatTheLawDidNotAskForCounts) {
+  ControlParams cp;
+  TurnCommitment t;
+  for (int k = 0; k < 40; ++k) {
+    EXPECT_EQ(t.before(3.0, 0.4, cp, 0.1), 0);  // the law asks for 0.4 m/s <= hover_below
+    t.after({0.0, 0.0}, 0.4, cp);
+  }
+  for (int k = 0; k < 19; ++k) {
+    t.before(3.0, 5.0, cp, 0.1);
+    t.after({0.0, 0.0}, 5.0, cp);
+  }
+  t.before(3.0, 5.0, cp, 0.1);
+  t.after({2.0, 0.4}, 5.0, cp);  // it moved: the count starts again
+  for (int k = 0; k < 19; ++k) {
+    EXPECT_EQ(t.before(3.0, 5.0, cp, 0.1), 0);
+    t.after({0.0, 0.0}, 5.0, cp);
+  }
+  // hovering with the desired direction ahead (a turn would not help)
+  TurnCommitment ahead;
+  for (int k = 0; k < 40; ++k) {
+    EXPECT_EQ(ahead.before(0.5, 5.0, cp, 0.1), 0);
+    ahead.after({0.0, 0.0}, 5.0, cp);
+  }
+}
+
+TEST(TurnCommitment, SwitchesSideWhenTheCommittedWayIsNotSafeAndEnds) {
+  ControlParams cp;
+  cp.turn_after = 1.0;
+  TurnCommitment t;
+  for (int k = 0; k < 10; ++k) {
+    t.before(2.0, 5.0, cp, 0.1);
+    t.after({0.0, 0.0}, 5.0, cp);
+  }
+  EXPECT_EQ(t.before(2.0, 5.0, cp, 0.1), -1);  // desired to the left: right is the long way
+  t.after({0.0, 0.0}, 5.0, cp);                // the safety layer hovered: no safe right turn
+  EXPECT_EQ(t.side(), 1);
+  EXPECT_EQ(t.before(2.0, 5.0, cp, 0.1), 1);
+  t.after({5.0, 1.0}, 5.0, cp);
+  // the law stops asking: the commitment ends
+  EXPECT_EQ(t.before(2.0, 0.2, cp, 0.1), 0);
+  // a commitment lasts at most kMaxTime
+  TurnCommitment u;
+  for (int k = 0; k < 10; ++k) {
+    u.before(2.0, 5.0, cp, 0.1);
+    u.after({0.0, 0.0}, 5.0, cp);
+  }
+  int ticks = 0;
+  while (u.before(2.0, 5.0, cp, 0.1) != 0 && ticks < 1000) {
+    u.after({5.0, -1.0}, 5.0, cp);
+    ++ticks;
+  }
+  EXPECT_EQ(ticks, static_cast<int>(TurnCommitment::kMaxTime / 0.1));
+}
+
+TEST(TurnCommitment, OffWhenTurnAfterIsZero) {
+  ControlParams cp;
+  cp.turn_after = 0.0;
+  TurnCommitment t;
+  for (int k = 0; k < 200; ++k) {
+    EXPECT_EQ(t.before(3.0, 5.0, cp, 0.1), 0);
+    t.after({0.0, 0.0}, 5.0, cp);
+  }
+}
+
 }  // namespace
 }  // namespace roundup::agent

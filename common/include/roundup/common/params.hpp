@@ -158,6 +158,13 @@ struct ControlParams {
   /// 0.9 of the margin; when hovering itself is unsafe, to a quarter (static
   /// obstacles) and half (neighbours) of it (control.cpp, safety_filter)
   bool unstick = true;
+  /// s (ours): a UAV that has hovered this long while the law wants it to
+  /// move, its desired direction more than 60 deg off its heading, commits
+  /// to turning the long way round (the short way is what kept it hovering)
+  /// until it points within 60 deg of it, or for at most 8 s; 0 = off.
+  /// Stuck pursuers were the first cause of the dispersed timeouts
+  /// (docs/design-notes.md, "A committed turn").
+  double turn_after = 2.0;
 };
 
 /// Allocation (section 3.2-3.3 of the main paper).

@@ -332,6 +332,7 @@ const std::vector<Order>& orders() {
       {"control.r1", "<", "control.r2"},
       {"control.r2", "<", "control.r3"},
       {"control.v_turn_min", "<=", "uav.v_max"},
+      {"target.v_turn_min", "<=", "target.v_max"},
   };
   return kOrders;
 }
@@ -421,6 +422,8 @@ std::vector<Field> make_fields() {
       field(target, "count", &T::count, closed(1, 100), "", "target UAVs (ids 101..100+count)"),
       field(target, "v_max", &T::v_max, positive(), "m/s", "top speed of a target"),
       field(target, "r_min", &T::r_min, positive(), "m", "minimum turn radius of a target"),
+      field(target, "v_turn_min", &T::v_turn_min, non_negative(), "m/s",
+            "speed a target keeps while turning so omega is possible (the mission UAVs': control.v_turn_min)"),
       field(target, "radius", &T::radius, positive(), "m", "body radius for collisions"),
       field(target, "sensing_range", &T::sensing_range, positive(), "m",
             "range at which a target senses pursuers, targets and obstacles"),

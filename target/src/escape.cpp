@@ -235,10 +235,12 @@ Command escape_command(const SensorFrame& frame, int index, const Params& p) {
   own.radius = p.target.radius;
   own.sensing_range = p.target.sensing_range;
   own.d_max = p.target.sensing_range / 2.0;
-  // The same unicycle law as the mission UAVs (k_heading, v_turn_min from
-  // the control section), with the target's own v_max and R_min.
-  const agent::UnicycleCommand nominal = agent::to_unicycle(t.total, frame.heading, p.target.v_max, own,
-                                                            p.control);
+  // The same unicycle law as the mission UAVs (k_heading and the rest of
+  // the control section), with the target's own v_max, R_min and turning
+  // speed.
+  ControlParams cp = p.control;
+  cp.v_turn_min = p.target.v_turn_min;
+  const agent::UnicycleCommand nominal = agent::to_unicycle(t.total, frame.heading, p.target.v_max, own, cp);
   // Targets are UAVs too: the same safety layer keeps them from ramming a
   // pursuer, another target or an obstacle (a target-pursuer collision would
   // fail the mission through no fault of the pursuers).
@@ -250,7 +252,7 @@ Command escape_command(const SensorFrame& frame, int index, const Params& p) {
   for (const auto& d : frame.uavs) in.uavs.push_back(agent::NeighbourView{d.uav_id, d.position, d.velocity});
   for (const auto& d : frame.targets) in.uavs.push_back(agent::NeighbourView{d.uav_id, d.position, d.velocity});
   for (const auto& o : frame.obstacles) in.obstacles.push_back(agent::ObstacleView{o.position, o.velocity, o.radius});
-  const agent::UnicycleCommand c = agent::safety_filter(in, nominal, t.total, p.control, own, p.arena);
+  const agent::UnicycleCommand c = agent::safety_filter(in, nominal, t.total, cp, own, p.arena);
   return Command{frame.uav_id, frame.tick, c.v, c.omega};
 }
 

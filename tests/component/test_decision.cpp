@@ -426,7 +426,7 @@ TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
     advance(x, h, o.command, p.time.dt);
   }
   // Starting almost opposite its goal it turns at v_turn_min first (about
-  // 4 s), then flies; after 20 s it is on the ring of search_radius.
+  // 2.6 s), then flies; after 20 s it is on the ring of search_radius.
   EXPECT_GT(v_last, p.control.v_turn_min);
   EXPECT_NEAR((x - centre).norm(), p.allocation.search_radius, 10.0)
       << "at (" << x.x() << ", " << x.y() << ")";

@@ -233,25 +233,33 @@ TEST(SwarmTerm, ZeroWhenInvalidOrCoincident) {
 
 TEST(ToUnicycle, HandValues) {
   UavParams up;     // v_max 10, r_min 5
-  ControlParams cp; // k_heading 3, v_turn_min 2
+  ControlParams cp; // k_heading 3, v_turn_min 6
   // straight ahead: v = 10, omega = 0
   UnicycleCommand c = to_unicycle(Vec2(10, 0), 0.0, 10.0, up, cp);
   EXPECT_NEAR(c.v, 10.0, kEps);
   EXPECT_NEAR(c.omega, 0.0, kEps);
-  // goal on the left (90 deg): v = max(10 cos 90, min(10, 2)) = 2,
-  // omega = clamp(3 * pi/2, +-2/5) = +0.4 (counterclockwise)
+  // goal on the left (90 deg): v = max(10 cos 90, min(10, 6)) = 6,
+  // omega = clamp(3 * pi/2, +-6/5) = +1.2 (counterclockwise)
   c = to_unicycle(Vec2(0, 10), 0.0, 10.0, up, cp);
-  EXPECT_NEAR(c.v, 2.0, kEps);
-  EXPECT_NEAR(c.omega, 0.4, kEps);
-  // on the right: omega = -0.4
+  EXPECT_NEAR(c.v, 6.0, kEps);
+  EXPECT_NEAR(c.omega, 1.2, kEps);
+  // on the right: omega = -1.2
   c = to_unicycle(Vec2(0, -10), 0.0, 10.0, up, cp);
-  EXPECT_NEAR(c.v, 2.0, kEps);
-  EXPECT_NEAR(c.omega, -0.4, kEps);
-  // small error 0.1 rad, |desired| 5: v = 5 cos 0.1, omega = 3 * 0.1 = 0.3
-  // (< v / 5 = 0.995, not clamped)
-  c = to_unicycle(5.0 * Vec2(std::cos(0.1), std::sin(0.1)), 0.0, 10.0, up, cp);
-  EXPECT_NEAR(c.v, 5.0 * std::cos(0.1), kEps);
+  EXPECT_NEAR(c.v, 6.0, kEps);
+  EXPECT_NEAR(c.omega, -1.2, kEps);
+  // a request slower than v_turn_min: |desired| 3 on the left,
+  // v = max(0, min(3, 6)) = 3, omega = clamp(3 * pi/2, +-3/5) = +0.6
+  c = to_unicycle(Vec2(0, 3), 0.0, 10.0, up, cp);
+  EXPECT_NEAR(c.v, 3.0, kEps);
+  EXPECT_NEAR(c.omega, 0.6, kEps);
+  // small error 0.1 rad, |desired| 8: v = max(8 cos 0.1, min(8, 6)) =
+  // 8 cos 0.1, omega = 3 * 0.1 = 0.3 (< v / 5 = 1.59, not clamped)
+  c = to_unicycle(8.0 * Vec2(std::cos(0.1), std::sin(0.1)), 0.0, 10.0, up, cp);
+  EXPECT_NEAR(c.v, 8.0 * std::cos(0.1), kEps);
   EXPECT_NEAR(c.omega, 0.3, kEps);
+  // |desired| 5 is below v_turn_min: v = max(5 cos 0.1, min(5, 6)) = 5
+  c = to_unicycle(5.0 * Vec2(std::cos(0.1), std::sin(0.1)), 0.0, 10.0, up, cp);
+  EXPECT_NEAR(c.v, 5.0, kEps);
   // the cap: |desired| 10, v_cap 1 -> v = 1
   c = to_unicycle(Vec2(10, 0), 0.0, 1.0, up, cp);
   EXPECT_NEAR(c.v, 1.0, kEps);

@@ -52,6 +52,7 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(target.count);
   ROUNDUP_EXPECT_FIELD(target.v_max);
   ROUNDUP_EXPECT_FIELD(target.r_min);
+  ROUNDUP_EXPECT_FIELD(target.v_turn_min);
   ROUNDUP_EXPECT_FIELD(target.radius);
   ROUNDUP_EXPECT_FIELD(target.sensing_range);
   ROUNDUP_EXPECT_FIELD(target.escape);
@@ -95,6 +96,7 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(control.brake_margin);
   ROUNDUP_EXPECT_FIELD(control.k_heading);
   ROUNDUP_EXPECT_FIELD(control.v_turn_min);
+  ROUNDUP_EXPECT_FIELD(control.turn_after);
   ROUNDUP_EXPECT_FIELD(control.smoothing);
   ROUNDUP_EXPECT_FIELD(allocation.k);
   ROUNDUP_EXPECT_FIELD(allocation.r_form);
@@ -316,6 +318,7 @@ Params unusual_params() {
   p.target.count = 4;
   p.target.v_max = 5.5;
   p.target.r_min = 2.9;
+  p.target.v_turn_min = 2.2;
   p.target.radius = 0.9;
   p.target.sensing_range = 41.7;
   p.target.escape = EscapeMode::Group;
@@ -359,6 +362,7 @@ Params unusual_params() {
   p.control.brake_margin = 1.1;
   p.control.k_heading = 3.1;
   p.control.v_turn_min = 2.1;
+  p.control.turn_after = 2.5;
   p.control.smoothing = true;
   p.allocation.k = 2;
   p.allocation.r_form = 21;
@@ -395,7 +399,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 100u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 101u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;

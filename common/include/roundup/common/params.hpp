@@ -58,6 +58,9 @@ struct TargetParams {
   int count = 3;
   double v_max = 6.0;           ///< m/s
   double r_min = 3.0;           ///< m
+  /// m/s, speed a target keeps while turning (its own; the mission UAVs'
+  /// is control.v_turn_min)
+  double v_turn_min = 2.0;
   double radius = 1.0;          ///< m
   double sensing_range = 40.0;  ///< m, sensing of pursuers, targets, obstacles
   EscapeMode escape = EscapeMode::Dispersed;
@@ -130,7 +133,12 @@ struct ControlParams {
   double brake_gain = 1.5;   ///< 1/s, p of the safe-braking curve
   double brake_margin = 1.0; ///< m, clearance kept beyond the bodies' radii
   double k_heading = 3.0;    ///< 1/s, heading-error gain for omega
-  double v_turn_min = 2.0;   ///< m/s, speed kept while turning so omega is possible
+  /// m/s, speed kept while turning so omega is possible. 6 (was 2, which
+  /// targets keep: target.v_turn_min): the turn is a circle of radius R_min
+  /// at any speed, and at 2 m/s half of it took a pursuer 7.9 s. Paired,
+  /// 5 hard scenarios x 200 seeds: 62 runs won / 26 lost (seeds 1-200),
+  /// 48 / 34 (seeds 1001-1200) (docs/design-notes.md).
+  double v_turn_min = 6.0;
   /// m/s, a smaller request pointing behind the UAV makes it hover. 0.5
   /// (was 2): with the safety layer's one-step rule, a UAV that hovers cannot
   /// turn and was boxed in by a closing obstacle more often; 0.5 gave 114/144

@@ -136,8 +136,8 @@ struct ControlParams {
   /// m/s, speed kept while turning so omega is possible. 6 (was 2, which
   /// targets keep: target.v_turn_min): the turn is a circle of radius R_min
   /// at any speed, and at 2 m/s half of it took a pursuer 7.9 s. Paired,
-  /// 5 hard scenarios x 200 seeds: 62 runs won / 26 lost (seeds 1-200),
-  /// 48 / 34 (seeds 1001-1200) (docs/design-notes.md).
+  /// 12 scenarios x 200 seeds: 71 runs won / 31 lost (seeds 1-200), 58 / 41
+  /// (seeds 1001-1200) (docs/design-notes.md, "Turning speed 6 m/s").
   double v_turn_min = 6.0;
   /// m/s, a smaller request pointing behind the UAV makes it hover. 0.5
   /// (was 2): with the safety layer's one-step rule, a UAV that hovers cannot

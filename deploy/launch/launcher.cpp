@@ -675,6 +675,10 @@ int launch(const LaunchOptions& opt) {
                 << fsum.value("uavs_lost", 0) << ", max detection " << fsum["max_detection_wall_s"].dump()
                 << " s wall / " << fsum["max_detection_latency_s"].dump() << " s sim, re-agreed within "
                 << fsum["max_realloc_ticks"].dump() << " ticks";
+      const int planned = fsum.value("planned", 0), injected = fsum.value("injected", 0);
+      if (injected < planned)
+        std::cout << "\n  note: " << planned - injected << " of the " << planned
+                  << " planned faults were not injected: the run ended before their time";
     }
     std::cout << "\n  time to roundup: " << num("time_to_roundup") << " s"
               << "   simulated: " << num("sim_time") << " s in " << num("wall_time_s") << " s wall ("

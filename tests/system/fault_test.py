@@ -35,6 +35,11 @@ REAGREE_TICKS = 2
 WORLD_LOST_EXIT_S = 3.0  # the agents' and targets' default --world-lost-exit
 LEASE_S = 1.5
 UDP = ["--transport", "udp"]
+# A 12 vs 3 dispersed-free run of seed 1 rounds up at 9.9 s since the committed turn and the 6 m/s turns
+# (2026-12-17): faults at 10 s came after its end. The cases that need the mission to succeed inject
+# theirs at 3-8 s; the others (success or failure both fine) also make the captures hold 8 s instead of
+# 2, so that a faster law cannot end the run before the fault is detected and handled.
+LONG_HOLD = ["--set", "time.t_hold=8"]
 
 
 def events(run):
@@ -167,11 +172,12 @@ def case_kill_spare():
 
 
 def case_kill_land():
-    """9 vs 3 with on_capture: land: 1, 2 and 3 mission agents killed at T = 10 s; the mission succeeds."""
+    """9 vs 3 with on_capture: land: 1, 2 and 3 mission agents killed at T = 6 s (the run without kills
+    ends at 13.2 s); the mission succeeds."""
     (d,) = pick_domains(ARGS.index)
     for ids in ([3], [3, 7], [3, 7, 8]):
         run = run_case(f"kill-land-{len(ids)}", "dispersed-free.yaml", d,
-                       ["--set", "mission.on_capture=land", *kills(ids), *(UDP if len(ids) > 1 else [])])
+                       ["--set", "mission.on_capture=land", *kills(ids, 6), *(UDP if len(ids) > 1 else [])])
         s = run.summary()
         run.check_mission_ok(s)
         for i in ids:
@@ -182,7 +188,7 @@ def case_term_restart():
     """SIGTERM of an agent (a clean exit: seen at once), and a SIGKILLed agent started again: it gets the
     scenario as a late joiner, rejoins, and the allocation (every agent's claim) includes it."""
     (d,) = pick_domains(ARGS.index)
-    run = run_case("term", "dispersed-free.yaml", d, ["--set", "uav.count=12", "--term", "agent:4@10"])
+    run = run_case("term", "dispersed-free.yaml", d, ["--set", "uav.count=12", "--term", "agent:4@5"])
     s = run.summary()
     run.check_mission_ok(s)
     f = check_lost(run, s, 4, kind="term")
@@ -193,7 +199,7 @@ def case_term_restart():
     # (0.2-0.5 s of wall time are 40-100 lockstep ticks). Over UDP: see case_kill_spare.
     run = run_case("restart", "dispersed-free.yaml", d,
                    ["--clock", "realtime", "--set", "runtime.time_scale=2", "--set", "uav.count=12",
-                    "--kill", "agent:3@6", "--restart", "agent:3@9", *UDP])
+                    "--kill", "agent:3@3", "--restart", "agent:3@6", *UDP])
     s = run.summary()
     run.check_mission_ok(s)
     check_lost(run, s, 3, realtime_scale=2)
@@ -217,7 +223,8 @@ def case_kill_target():
     """A killed target process: the world declares it lost (it hovers, then is removed after
     runtime.lost_remove_after), the agents drop it at once and nobody is assigned to it any more."""
     (d,) = pick_domains(ARGS.index)
-    run = run_case("kill-target", "dispersed-free.yaml", d, ["--kill", "target:101@10"], expect_rc=(0, 1))
+    run = run_case("kill-target", "dispersed-free.yaml", d, ["--kill", "target:101@10", *LONG_HOLD],
+                   expect_rc=(0, 1))
     s = run.summary()
     f = check_lost(run, s, 101, role="target")
     if f.get("removed_tick") != f["lost_tick"] + 50:
@@ -237,7 +244,8 @@ def case_kill_world():
     --world-lost-exit; the launcher reports it, writes a summary, exits 1 and nothing hangs."""
     (d,) = pick_domains(ARGS.index)
     t0 = time.monotonic()
-    run = run_case("kill-world", "dispersed-free.yaml", d, ["--kill", "world@10"], expect_rc=(1,), timeout=60)
+    # At 5 s: this run (9 vs 3) rounds up at 10.2 s.
+    run = run_case("kill-world", "dispersed-free.yaml", d, ["--kill", "world@5"], expect_rc=(1,), timeout=60)
     if time.monotonic() - t0 > 30:
         run.fail(f"expected the run to end within 30 s, it took {time.monotonic() - t0:.1f} s")
     s = run.summary()
@@ -267,17 +275,17 @@ def case_realtime_kill():
     (d,) = pick_domains(ARGS.index)
     run = run_case("realtime-kill", "dispersed-free.yaml", d,
                    ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "uav.count=12",
-                    "--kill", "agent:3@5"], expect_rc=(0, 1))
+                    "--kill", "agent:3@5", *LONG_HOLD], expect_rc=(0, 1))
     s = run.summary()
     f = check_lost(run, s, 3, realtime_scale=4)
     log(f"[{run.name}] realtime: detection {f['detection_wall_s']} s wall = {f['detection_latency_s']} s sim")
 
 
 def case_chaos():
-    """--chaos 2 --chaos-seed 7 in 5-12 s: the plan is the same every time (--plan), the run injects exactly it and
+    """--chaos 2 --chaos-seed 7 in 3-8 s: the plan is the same every time (--plan), the run injects exactly it and
     recovers from each kill; 12 vs 3 still succeeds."""
     (d,) = pick_domains(ARGS.index)
-    args = ["--set", "uav.count=12", "--chaos", "2", "--chaos-seed", "7", "--chaos-window", "5:12", *UDP]
+    args = ["--set", "uav.count=12", "--chaos", "2", "--chaos-seed", "7", "--chaos-window", "3:8", *UDP]
     plans = []
     for _ in range(2):
         r = subprocess.run([ARGS.launch, scenario("dispersed-free.yaml"), *args, "--plan"], capture_output=True,

@@ -364,9 +364,10 @@ TEST(DecisionSinglePursuer, ClaimsTheTargetItSeesAndHeadsForItsSlot) {
 
 // ---------------------------------------------------------------------------
 // A pursuer hovering next to a static obstacle with its slot behind it
-// (dispersed-mixed seed 28, UAV 6, 2026-12-17: hovered for the last 44 s,
-// and its target was never captured): the committed turn (control.turn_after)
-// takes it the long way round and on to its slot; without it, it stays.
+// (dispersed-mixed seed 28, UAV 6, 2026-12-17, in a run with a fusion rule
+// that was not kept: hovered for the last 44 s, and its target was never
+// captured): the committed turn (control.turn_after) takes it the long way
+// round and on to its slot; without it, it stays.
 
 double distance_to_slot_after(double turn_after, double seconds) {
   Params p = params(1, 1);

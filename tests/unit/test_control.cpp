@@ -742,9 +742,10 @@ TEST(SafetyFilter, StepRuleHoldsForTheWorldsHeadingPerturbation) {
   for (double turn : {-dth, 0.0, dth}) EXPECT_GE(gap_after(c.v, turn), gap0 - 1e-9) << "turn " << turn;
 }
 
-// Seen in dispersed-mixed seed 28 (2026-12-17): UAV 6 hovers 4.2 m (surface
-// gap) east of a static obstacle, heading -134 deg, its slot 88 m away at
-// 141 deg, behind the obstacle. The short way round (right) meets the
+// Seen in dispersed-mixed seed 28 (2026-12-17, with a fusion rule that was
+// not kept; the default build has the same deadlock elsewhere, e.g. seed
+// 33): UAV 6 hovers 4.2 m (surface gap) east of a static obstacle, heading
+// -134 deg, its slot 88 m away at 141 deg, behind the obstacle. The short way round (right) meets the
 // obstacle; the long way (left) is safe but points away from the slot at
 // first, so it ranks below hovering: it hovered for the last 44 s of the run.
 ControlInput stuck_east_of_an_obstacle() {

@@ -373,10 +373,11 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
       desired = bezier_point({desired_history_[0], desired_history_[1], desired_history_[2]}, 0.5);
   }
   const UnicycleCommand nominal = to_unicycle(desired, in.frame.heading, out.terms.speed_cap, p_.uav, p_.control);
+  const double desired_speed = desired.norm();
   const double heading_error = wrap_angle(std::atan2(desired.y(), desired.x()) - in.frame.heading);
-  ci.turn_commit = turn_.before(heading_error, desired.norm(), p_.control, p_.time.dt);
+  ci.turn_commit = turn_.before(heading_error, desired_speed, p_.control, p_.time.dt);
   const UnicycleCommand cmd = safety_filter(ci, nominal, desired, p_.control, p_.uav, p_.arena, &out.safety_override);
-  turn_.after(cmd, desired.norm(), p_.control);
+  turn_.after(cmd, desired_speed, p_.control);
   out.command = Command{id_, k, cmd.v, cmd.omega};
   last_v_ = cmd.v;
 

@@ -421,6 +421,23 @@ fdds::DataWriterQos Node::writer_qos(TopicKind k) const {
     wqos.reliable_writer_qos().disable_positive_acks.enabled = true;
     wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(5.0);
     wqos.reliable_writer_qos().disable_heartbeat_piggyback = true;
+    // Transient-local writers (readers stay volatile, so nothing changes on
+    // the wire: a volatile reader gets no history). Fast DDS 2.9.1 with
+    // positive ACKs disabled reads the sample it has just written after
+    // delivering it (StatefulWriter::unsent_change_added_to_history, to arm
+    // the keep-duration timer). When every matched reader acknowledges the
+    // sample during that delivery (a reader in the same participant, which
+    // gets it intraprocess; a best-effort reader; or one that filters it
+    // out), a volatile writer has already removed it from its history and
+    // returned it to the pool, which zeroes its source timestamp, and the
+    // assert `interval.count() >= 0` aborts the process. An agent reads its
+    // own perception writer: it aborted on its first write when it was the
+    // only mission UAV (a one-pursuer scenario) or the last one left, as at
+    // the end of a lossy run when its peers had left first (the netns
+    // test, about one run in ten at 20 % loss). A transient-local writer
+    // keeps acknowledged samples until the next one replaces them
+    // (keep-last), so the sample is intact (docs/design-notes.md "Fast DDS").
+    wqos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   }
   return wqos;
 }

@@ -476,6 +476,27 @@ def case_bench():
             run.fail(f"expected the benchmark table (scheduling {policy}) on stdout")
 
 
+def case_lone_pursuer():
+    """One mission UAV, on both clocks: it is the only reader of its own perception writer, which made Fast DDS
+    2.9.1 abort it on its first write (docs/design-notes.md "Fast DDS"); it must fly the whole run."""
+    d1, d2 = pick_domains(ARGS.index, 2)
+    for name, d, extra in (("lone-lockstep", d1, ()), ("lone-realtime", d2, ("--clock", "realtime",
+                                                                              "--set", "runtime.time_scale=4"))):
+        run = Launch(name, scenario("smoke.yaml"), d,
+                     ["--set", "uav.count=1", "--set", "mission.min_pursuers=1", "--set", "time.t_max=5", *extra],
+                     timeout=60).start()
+        run.wait()
+        run.check_cleanup()
+        if "killed by signal" in run.stderr() or "Assertion" in run.stderr():
+            run.fail("expected no process to abort; the launcher reported one")
+        run.expect_rc(1)  # one pursuer cannot round up the target: the mission fails at t_max
+        s = run.summary()
+        if s.get("outcome") != "failed" or s.get("sim_time", 0) < 4.9 or s.get("uavs_lost"):
+            run.fail(f"expected the run to reach t_max = 5 s with UAV 1 live, got outcome {s.get('outcome')!r}, "
+                     f"sim_time {s.get('sim_time')}, uavs_lost {s.get('uavs_lost')}")
+        run.check_ids(run.read_csv(), [1], [101])
+
+
 def case_realtime():
     """smoke.yaml on the realtime clock, 4x faster than the wall clock."""
     (d,) = pick_domains(ARGS.index)
@@ -689,6 +710,7 @@ CASES = {
     "bench": case_bench,
     "default": case_default,
     "realtime": case_realtime,
+    "lone_pursuer": case_lone_pursuer,
     "equivalence": case_equivalence,
     "bad_input": case_bad_input,
     "greedy": case_greedy,

@@ -1,5 +1,7 @@
-// The fix for Fast DDS 2.9.1's lease-check race (common/src/fastdds_fixes.cpp),
-// with real participants on a DDS domain of the test's own.
+// Work-arounds for two Fast DDS 2.9.1 asserts that abort a process, with
+// real participants on DDS domains of the test's own: the lease-check race
+// (common/src/fastdds_fixes.cpp) and the sample read after its release by a
+// writer with positive ACKs disabled (Node::writer_qos, dds_node.cpp).
 
 #include <unistd.h>
 
@@ -10,15 +12,36 @@
 #include <thread>
 #include <vector>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <gtest/gtest.h>
 
+#include "roundup/common/dds_convert.hpp"
 #include "roundup/common/dds_node.hpp"
 #include "roundup/common/fastdds_fixes.hpp"
+#include "roundup/common/messages.hpp"
 
 namespace {
 
 using roundup::dds::Node;
 using roundup::dds::NodeOptions;
+using roundup::dds::TopicKind;
+namespace fdds = eprosima::fastdds::dds;
+
+// Until `done()` holds, at most `seconds`.
+template <class F>
+bool wait_until(F done, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
 
 TEST(FastddsFixes, TheLibraryCallsTheRaceFreeLeaseCheck) {
   EXPECT_TRUE(roundup::dds::lease_check_fix_active());
@@ -63,6 +86,84 @@ TEST(FastddsFixes, ParticipantsLeavingTogetherWithShortLeasesDoNotAbortTheOthers
     std::this_thread::sleep_for(std::chrono::milliseconds(50 + (round * 37) % 100));
     nodes.clear();
   }
+}
+
+// Fast DDS 2.9.1, a reliable writer with positive ACKs disabled: when every
+// matched reader acknowledges a sample while it is delivered, a volatile
+// writer frees it before it reads its timestamp, and the assert
+// `interval.count() >= 0` (StatefulWriter.cpp:446) aborts the process. An
+// agent reads its own perception writer, intraprocess: it aborted on its
+// first write when it was the only mission UAV, or the last one left. With
+// the writers transient-local (Node::writer_qos) the sample stays intact.
+// Without that, this test aborts on its first write.
+TEST(FastddsFixes, APeriodicWriterWhoseOnlyReaderIsInItsOwnParticipantDoesNotAbort) {
+  NodeOptions opt;
+  opt.domain = 231;  // the last two domain ids (the launcher's tests use 20..220, the lease test 221..230)
+  opt.name = "roundup-agent-1";
+  Node node(opt);
+  fdds::DataWriter* w = node.writer(TopicKind::Perception);
+  fdds::DataReader* r = node.reader(TopicKind::Perception);
+  ASSERT_TRUE(wait_until([&] { return roundup::dds::matched(w) >= 1; }, 5.0))
+      << "the perception writer did not match the reader of its own participant";
+  int taken = 0;
+  for (int tick = 0; tick < 20; ++tick) {
+    roundup::Perception p;
+    p.uav_id = 1;
+    p.tick = tick;
+    roundup::msg::Perception m = roundup::dds::to_msg(p);
+    ASSERT_TRUE(w->write(&m)) << "tick " << tick;
+    roundup::msg::Perception got;
+    fdds::SampleInfo info;
+    wait_until([&] { return r->get_unread_count() > 0; }, 1.0);
+    while (r->take_next_sample(&got, &info) == ReturnCode_t::RETCODE_OK) taken += info.valid_data ? 1 : 0;
+  }
+  EXPECT_EQ(taken, 20) << "the reader in the writer's own participant should get every sample";
+}
+
+// The same with a DDS tool's best-effort reader as the only reader: it
+// counts as acknowledged once the sample is sent. A tool watching
+// roundup/command after the world has gone must not abort the UAVs.
+TEST(FastddsFixes, APeriodicWriterWhoseOnlyReaderIsBestEffortDoesNotAbort) {
+  NodeOptions opt;
+  opt.domain = 232;
+  opt.name = "roundup-agent-1";
+  Node agent(opt);
+  fdds::DataWriter* w = agent.writer(TopicKind::Command);
+
+  // The tool: a participant of its own with one best-effort reader.
+  opt.name = "a-dds-tool";
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* tool = factory->create_participant(opt.domain, roundup::dds::participant_qos(opt));
+  ASSERT_NE(tool, nullptr);
+  fdds::TypeSupport ts = roundup::dds::make_type_support(TopicKind::Command);
+  ASSERT_EQ(ts.register_type(tool), ReturnCode_t::RETCODE_OK);
+  fdds::Topic* topic =
+      tool->create_topic(roundup::dds::topic_name(TopicKind::Command), ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Subscriber* sub = tool->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  ASSERT_NE(topic, nullptr);
+  ASSERT_NE(sub, nullptr);
+  fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
+  rq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  fdds::DataReader* r = sub->create_datareader(topic, rq);
+  ASSERT_NE(r, nullptr);
+  ASSERT_TRUE(wait_until([&] { return roundup::dds::matched(w) == 1; }, 5.0))
+      << "the command writer did not match the tool's best-effort reader";
+
+  int taken = 0;
+  for (int tick = 0; tick < 20; ++tick) {
+    roundup::Command c;
+    c.uav_id = 1;
+    c.tick = tick;
+    roundup::msg::Command m = roundup::dds::to_msg(c);
+    ASSERT_TRUE(w->write(&m)) << "tick " << tick;
+    roundup::msg::Command got;
+    fdds::SampleInfo info;
+    wait_until([&] { return r->get_unread_count() > 0; }, 1.0);
+    while (r->take_next_sample(&got, &info) == ReturnCode_t::RETCODE_OK) taken += info.valid_data ? 1 : 0;
+  }
+  EXPECT_GE(taken, 15) << "the best-effort reader should get (almost) every sample";
+  tool->delete_contained_entities();
+  factory->delete_participant(tool);
 }
 
 }  // namespace

@@ -186,8 +186,12 @@ def case_echo():
     w = {short: topics["roundup/" + short]["writers"][0] for short in TOPICS}
     if w["state"]["reliable"] or not w["clock"]["reliable"]:
         listing.fail(f"expected state best effort and clock reliable, got {w['state']} / {w['clock']}")
-    if not (w["event"]["transient_local"] and w["scenario"]["transient_local"]) or w["sensor"]["transient_local"]:
-        listing.fail(f"expected event and scenario transient-local, sensor volatile: {w}")
+    # The periodic topics' writers are transient-local, their readers volatile (dds_node.cpp, writer_qos).
+    sensor_readers = topics["roundup/sensor"].get("readers") or [{"transient_local": True}]
+    if (not (w["event"]["transient_local"] and w["scenario"]["transient_local"]) or w["clock"]["transient_local"]
+            or not w["sensor"]["transient_local"] or any(r["transient_local"] for r in sensor_readers)):
+        listing.fail(f"expected event and scenario transient-local, clock volatile, sensor writers transient-local "
+                     f"and its readers volatile: writers {w}, sensor readers {sensor_readers}")
     if w["command"]["deadline_s"] != 2.0 or w["sensor"]["deadline_s"] != 0:
         listing.fail(f"expected a 2 s deadline on the command writers only, got command {w['command']}, "
                      f"sensor {w['sensor']}")

@@ -449,16 +449,29 @@ double step_slack(const ControlInput& in, double v, const ControlParams& cp, con
   const Vec2 step = v * dt * Vec2(std::cos(in.heading), std::sin(in.heading));
   // The own position is known to ~1 m only, so near a wall we cannot tell
   // whether the world will clamp the step (a slide along the wall) or not:
-  // the rule must hold for both. `slide` drops the step's component into
-  // every wall closer than kWallSlop.
-  constexpr double kWallSlop = 3.0;  // m, 3 sigma of the own-position error
-  Vec2 slide = step;
-  if ((in.position.x() < kWallSlop && slide.x() < 0) ||
-      (in.position.x() > arena.width - kWallSlop && slide.x() > 0))
-    slide.x() = 0;
-  if ((in.position.y() < kWallSlop && slide.y() < 0) ||
-      (in.position.y() > arena.height - kWallSlop && slide.y() > 0))
-    slide.y() = 0;
+  // the rule must hold for each. Near a corner it may clamp either component
+  // alone, or both. A component is taken as possibly clamped when the wall
+  // it goes into is closer than kWallSlop.
+  //
+  // 4 m, 4 sigma of the own-position error, and both single-component
+  // slides in a corner (ours, 2026-12-17): with 3 m and the two-walls slide
+  // only, pursuers pressed into the arena's corner by a formation escape
+  // collided: the sensed position put one 3.1 m from the wall it was on (a
+  // 3-sigma error, which a UAV hovering there for seconds meets), so its
+  // slide towards the other was not checked (formation-dynamic seed 1192),
+  // or only the slide along both walls, a standstill, was (seed 94).
+  // 12 scenarios x seeds 1-200 and 1001-1200, paired against the old rule:
+  // 11 runs won, 10 lost; runs with a collision 20 -> 16 (6 corner
+  // collisions gone, 2 others added far from any wall in runs that had
+  // diverged); docs/design-notes.md "Safety layer".
+  constexpr double kWallSlop = 4.0;  // m
+  const bool clamp_x = (in.position.x() < kWallSlop && step.x() < 0) ||
+                       (in.position.x() > arena.width - kWallSlop && step.x() > 0);
+  const bool clamp_y = (in.position.y() < kWallSlop && step.y() < 0) ||
+                       (in.position.y() > arena.height - kWallSlop && step.y() > 0);
+  const Vec2 slide(clamp_x ? 0.0 : step.x(), clamp_y ? 0.0 : step.y());
+  const Vec2 slide_x = clamp_x && clamp_y ? Vec2(0.0, step.y()) : slide;  // only x clamped
+  const Vec2 slide_y = clamp_x && clamp_y ? Vec2(step.x(), 0.0) : slide;  // only y clamped
   // The world turns this step by theta_dis ~ N(0, heading_sigma) of (2):
   // near a static obstacle the rule holds for the step turned by
   // kHeadingGuard sigma either way too (ours). A UAV could otherwise keep a
@@ -472,9 +485,9 @@ double step_slack(const ControlInput& in, double v, const ControlParams& cp, con
   const double dth = kHeadingGuard * in.heading_sigma;
   const Vec2 turned_l = v * dt * Vec2(std::cos(in.heading + dth), std::sin(in.heading + dth));
   const Vec2 turned_r = v * dt * Vec2(std::cos(in.heading - dth), std::sin(in.heading - dth));
-  const Vec2 xs[2] = {in.position + step, in.position + slide};
-  const Vec2 xs_static[4] = {in.position + step, in.position + slide, in.position + turned_l,
-                             in.position + turned_r};
+  const Vec2 xs[4] = {in.position + step, in.position + slide, in.position + slide_x, in.position + slide_y};
+  const Vec2 xs_static[6] = {in.position + step,    in.position + slide,    in.position + turned_l,
+                             in.position + turned_r, in.position + slide_x, in.position + slide_y};
   // keep: the safety margin plus one full-speed step (tried: two steps kept
   // pursuers too far apart, 106/144 vs 109/144 succeeded).
   const double keep = cp.safety_margin + up.v_max * dt;

@@ -651,6 +651,58 @@ TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   EXPECT_GT(away.v, 0.0);
 }
 
+// Where the world may clamp a step at a wall, the step it really makes is a
+// slide along the wall. The one-step rule holds for that slide too.
+namespace {
+// The position after one tick for each way the world may clamp the step.
+std::vector<Vec2> clamped_steps(const Vec2& at, double heading, double v, double dt) {
+  const Vec2 s = v * dt * Vec2(std::cos(heading), std::sin(heading));
+  return {at + s, at + Vec2(0.0, s.y()), at + Vec2(s.x(), 0.0), at};
+}
+}  // namespace
+
+TEST(SafetyFilter, NoSlideAlongAWallClosesOnANeighbour) {
+  // Sensed 3.5 m below the top wall (the own position is known to 1 m: it
+  // may be on the wall), heading up-right, a neighbour to the right below:
+  // the full step opens the gap, the slide along the wall (x only) closes
+  // it (2.50 -> 2.21 m at 7.5 m/s). With the 3 m wall band of before,
+  // the slide went unchecked (formation-dynamic seed 1192: a collision).
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(10.0, 196.5);
+  in.heading = kPi / 3;
+  in.step_dt = 0.1;
+  const Vec2 other(12.0, 195.0);
+  in.uavs = {NeighbourView{2, other, Vec2(0, 0)}};
+  const UnicycleCommand c = safety_filter(in, {7.5, 0.0}, Vec2(5, 8), cp, up, arena);
+  const double now = (in.position - other).norm();
+  const Vec2 slide = in.position + Vec2(c.v * in.step_dt * std::cos(in.heading), 0.0);
+  EXPECT_GE((slide - other).norm(), now - 1e-9) << "v " << c.v << " omega " << c.omega;
+}
+
+TEST(SafetyFilter, NoSlideIntoACornerClosesOnANeighbour) {
+  // Near the top-left corner, heading into it (135 degrees), a neighbour on
+  // the top wall to the right: the full step opens the gap, clamping both
+  // components stands still, but the world may clamp x alone, a slide up
+  // the west wall towards the neighbour (2.50 -> 2.22 m). Before, only the
+  // two-walls clamp was checked (formation-dynamic seed 94: a collision).
+  ControlParams cp;
+  UavParams up;
+  ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(2.0, 197.5);
+  in.heading = 0.75 * kPi;
+  in.step_dt = 0.1;
+  const Vec2 other(4.0, 199.0);
+  in.uavs = {NeighbourView{2, other, Vec2(0, 0)}};
+  const UnicycleCommand c = safety_filter(in, {7.5, 0.0}, Vec2(-5, 5), cp, up, arena);
+  const double now = (in.position - other).norm();
+  for (const Vec2& next : clamped_steps(in.position, in.heading, c.v, in.step_dt))
+    EXPECT_GE((next - other).norm(), now - 1e-9) << "v " << c.v << " to " << next.transpose();
+}
+
 TEST(SafetyFilter, TwoHoveringNeighboursNoseToNoseCanLeave) {
   // Seen in dispersed-free seed 30: two hovering UAVs 4.1 m apart, each with
   // its nose a little towards the other, their slots 30 m away behind them.

@@ -43,6 +43,26 @@ bool wait_until(F done, double seconds) {
   return true;
 }
 
+// Writes ticks 0..n-1 of UAV 1 (`Sample`: Perception or Command), each
+// followed by taking what `r` got within 1 s. Returns the count taken, or
+// -1 if a write failed.
+template <class Sample, class Msg>
+int write_and_take(fdds::DataWriter* w, fdds::DataReader* r, int n) {
+  int taken = 0;
+  for (int tick = 0; tick < n; ++tick) {
+    Sample sample;
+    sample.uav_id = 1;
+    sample.tick = tick;
+    Msg m = roundup::dds::to_msg(sample);
+    if (!w->write(&m)) return -1;
+    Msg got;
+    fdds::SampleInfo info;
+    wait_until([&] { return r->get_unread_count() > 0; }, 1.0);
+    while (r->take_next_sample(&got, &info) == ReturnCode_t::RETCODE_OK) taken += info.valid_data ? 1 : 0;
+  }
+  return taken;
+}
+
 TEST(FastddsFixes, TheLibraryCallsTheRaceFreeLeaseCheck) {
   EXPECT_TRUE(roundup::dds::lease_check_fix_active());
 }
@@ -105,18 +125,8 @@ TEST(FastddsFixes, APeriodicWriterWhoseOnlyReaderIsInItsOwnParticipantDoesNotAbo
   fdds::DataReader* r = node.reader(TopicKind::Perception);
   ASSERT_TRUE(wait_until([&] { return roundup::dds::matched(w) >= 1; }, 5.0))
       << "the perception writer did not match the reader of its own participant";
-  int taken = 0;
-  for (int tick = 0; tick < 20; ++tick) {
-    roundup::Perception p;
-    p.uav_id = 1;
-    p.tick = tick;
-    roundup::msg::Perception m = roundup::dds::to_msg(p);
-    ASSERT_TRUE(w->write(&m)) << "tick " << tick;
-    roundup::msg::Perception got;
-    fdds::SampleInfo info;
-    wait_until([&] { return r->get_unread_count() > 0; }, 1.0);
-    while (r->take_next_sample(&got, &info) == ReturnCode_t::RETCODE_OK) taken += info.valid_data ? 1 : 0;
-  }
+  const int taken = write_and_take<roundup::Perception, roundup::msg::Perception>(w, r, 20);
+  ASSERT_GE(taken, 0) << "a write failed";
   EXPECT_EQ(taken, 20) << "the reader in the writer's own participant should get every sample";
 }
 
@@ -149,18 +159,8 @@ TEST(FastddsFixes, APeriodicWriterWhoseOnlyReaderIsBestEffortDoesNotAbort) {
   ASSERT_TRUE(wait_until([&] { return roundup::dds::matched(w) == 1; }, 5.0))
       << "the command writer did not match the tool's best-effort reader";
 
-  int taken = 0;
-  for (int tick = 0; tick < 20; ++tick) {
-    roundup::Command c;
-    c.uav_id = 1;
-    c.tick = tick;
-    roundup::msg::Command m = roundup::dds::to_msg(c);
-    ASSERT_TRUE(w->write(&m)) << "tick " << tick;
-    roundup::msg::Command got;
-    fdds::SampleInfo info;
-    wait_until([&] { return r->get_unread_count() > 0; }, 1.0);
-    while (r->take_next_sample(&got, &info) == ReturnCode_t::RETCODE_OK) taken += info.valid_data ? 1 : 0;
-  }
+  const int taken = write_and_take<roundup::Command, roundup::msg::Command>(w, r, 20);
+  EXPECT_GE(taken, 0) << "a write failed";
   EXPECT_GE(taken, 15) << "the best-effort reader should get (almost) every sample";
   tool->delete_contained_entities();
   factory->delete_participant(tool);

@@ -118,7 +118,10 @@ TEST(FastddsFixes, ParticipantsLeavingTogetherWithShortLeasesDoNotAbortTheOthers
 // Without that, this test aborts on its first write.
 TEST(FastddsFixes, APeriodicWriterWhoseOnlyReaderIsInItsOwnParticipantDoesNotAbort) {
   NodeOptions opt;
-  opt.domain = 231;  // the last two domain ids (the launcher's tests use 20..220, the lease test 221..230)
+  // Domains 18 and 19: the launcher's tests use 20..220, the lease test
+  // 221..230, and above 230 a process that has made many participants (the
+  // lease test, when the binary runs all its tests) has no ports left.
+  opt.domain = 18;
   opt.name = "roundup-agent-1";
   Node node(opt);
   fdds::DataWriter* w = node.writer(TopicKind::Perception);
@@ -135,7 +138,7 @@ TEST(FastddsFixes, APeriodicWriterWhoseOnlyReaderIsInItsOwnParticipantDoesNotAbo
 // roundup/command after the world has gone must not abort the UAVs.
 TEST(FastddsFixes, APeriodicWriterWhoseOnlyReaderIsBestEffortDoesNotAbort) {
   NodeOptions opt;
-  opt.domain = 232;
+  opt.domain = 19;
   opt.name = "roundup-agent-1";
   Node agent(opt);
   fdds::DataWriter* w = agent.writer(TopicKind::Command);

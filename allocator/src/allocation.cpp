@@ -392,10 +392,21 @@ Allocation make_allocation(const SlotProblem& pr, const std::vector<int>& column
     a.slot = sl.index;
     a.slot_position = sl.position;
     a.cost = pr.cost(static_cast<Eigen::Index>(i), j);
-    // The member nearest to the slot (ties: smaller id, members ascending).
+    // Its target: the previous one while that is a member of this cluster
+    // (ours: the hysteresis of (23) is about leaving the previous target, and
+    // a label that followed the geometry flipped between the members of a
+    // formation every few ticks, over 100 "switches" per run that were no
+    // reassignment; docs/design-notes.md, "Target of a pursuer in a
+    // cluster"); else the member nearest to the slot (ties: smaller id,
+    // members ascending).
+    const auto& members = pr.groups[static_cast<std::size_t>(sl.cluster)];
     double best = std::numeric_limits<double>::infinity();
-    for (int i_t : pr.groups[static_cast<std::size_t>(sl.cluster)]) {
+    for (int i_t : members) {
       const auto& t = pr.targets[static_cast<std::size_t>(i_t)];
+      if (t.id == p.previous_target) {
+        a.target_id = t.id;
+        break;
+      }
       const double d = (t.position - sl.position).norm();
       if (d < best) {
         best = d;

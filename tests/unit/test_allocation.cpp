@@ -412,6 +412,32 @@ TEST(Hungarian, NearestMemberTieGoesToSmallerId) {
   EXPECT_EQ(seen, 1);
 }
 
+TEST(Hungarian, PreviousTargetStaysItsTargetWhileAMemberOfItsCluster) {
+  // The formation of FormationRingAndNearestMember: every pursuer that
+  // rounded up 102 before keeps 102 as its target wherever its slot lies on
+  // the ring (a nearest-member label flipped with the geometry); one whose
+  // previous target is not in the picture gets the nearest member.
+  const std::vector<TargetTrack> ts{tgt(102, 110, 100), tgt(101, 100, 100)};
+  std::vector<PursuerState> ps;
+  for (int i = 0; i < 5; ++i) ps.push_back(pur(i + 1, 20 + 30 * i, 20, 102));
+  ps.push_back(pur(6, 170, 20, 105));  // 105: no longer in the picture
+  const Allocation a = allocate_hungarian(ps, ts, 0, 0.1, still_params(), kArena);
+  ASSERT_EQ(a.clusters.size(), 1u);
+  int nearer_101 = 0;
+  for (const auto& as : a.assignments) {
+    ASSERT_EQ(as.cluster, 0);
+    const bool nearest_is_101 =
+        (as.slot_position - Vec2(100, 100)).norm() <= (as.slot_position - Vec2(110, 100)).norm();
+    if (as.pursuer_id == 6) {
+      EXPECT_EQ(as.target_id, nearest_is_101 ? 101 : 102);
+    } else {
+      EXPECT_EQ(as.target_id, 102) << "uav " << as.pursuer_id;
+      nearer_101 += nearest_is_101;
+    }
+  }
+  EXPECT_GT(nearer_101, 0);  // the rule was tested against the geometry
+}
+
 TEST(Hungarian, HysteresisKeepsPursuersOnTheirTargets) {
   // k = 1, two targets, two pursuers each slightly closer to the other's
   // target: swapping saves 20 m; the 15 m penalty each (30 m) prevents it.

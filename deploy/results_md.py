@@ -162,8 +162,9 @@ def main():
     w("## Robustness rows (hungarian)\n")
     rseeds = sorted({int(r["seed"]) for r in robust_rows})
     w(f"{len(rseeds)} seeds per cell. Target speed as a fraction of the pursuers' 10 m/s (default 0.6); "
-      "sensing range of the mission UAVs (default 60 m); 15 pursuers vs 5 targets (group: sub-groups 3 + 2). "
-      "Aggregated per escape mode:\n")
+      "sensing range of the mission UAVs (default 60 m); 15 pursuers vs 5 targets (group: sub-groups 3 + 2); "
+      "a deadline T_max of 120 s instead of 60 s (deadline-120: how many of the runs that time out would "
+      "succeed later). Aggregated per escape mode:\n")
     variants = list(dict.fromkeys(r["variant"] for r in robust_rows))
     w("| variant | " + " | ".join(MODES) + " | runs with a collision |")
     w("|---|" + "---|" * len(MODES) + "---:|")

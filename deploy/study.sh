@@ -43,6 +43,7 @@ $bin/roundup-experiment "${paper[@]}" --methods hungarian --seeds "$robust_seeds
   --variant "sensing-60:uav.sensing_range=60" \
   --variant "sensing-100:uav.sensing_range=100" \
   --variant "15-vs-5:uav.count=15;target.count=5;target.groups=[3,2]" \
+  --variant "deadline-120:time.t_max=120" \
   --out "$out/robustness" > /dev/null
 
 echo "study: 4/4 figures (seed 1 of every scenario, hungarian)" >&2

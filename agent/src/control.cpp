@@ -163,6 +163,51 @@ UnicycleCommand to_unicycle(const Vec2& desired, double heading, double v_cap,
   return {v, omega};
 }
 
+bool tracks_slot(const ControlInput& in, const ControlParams& cp) {
+  return cp.track_range > 0.0 && in.has_goal && in.goal_is_slot &&
+         (in.goal - in.position).norm() < cp.track_range;
+}
+
+SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, const ControlParams& cp) {
+  // Why (ours): the law's velocity, converted by to_unicycle, makes a
+  // unicycle of R_min 5 m loop round a slot that moves: a few metres ahead
+  // of it, the desired velocity points behind the UAV and the turn takes a
+  // circle 10 m across. Choosing the command by where it leads the UAV
+  // over T, against where the slot will be, waits for the slot or turns
+  // the way that ends beside it instead. Paired on 13 scenarios x 400 seeds
+  // (docs/design-notes.md, "Slot tracking").
+  const double dt = 0.1;
+  const double T = cp.track_horizon;
+  const int steps = std::max(1, static_cast<int>(std::lround(T / dt)));
+  const Vec2 slot_T = in.goal + in.goal_velocity * T;
+  SlotTrack best;
+  best.cost = INFINITY;
+  for (int iv = 0; iv <= 10; ++iv) {
+    const double v = std::min(up.v_max * iv / 10.0, v_cap);
+    const double w_max = up.r_min > 0.0 ? v / up.r_min : 0.0;  // (1)-(2)
+    for (int iw = -4; iw <= 4 && (v > 0.0 || iw == -4); ++iw) {
+      const double w = v > 0.0 ? w_max * iw / 4.0 : 0.0;
+      for (const double turn_for : {T, 0.5, 1.0}) {
+        if ((iw == 0 || v <= 0.0) && turn_for != T) continue;  // the same path
+        Vec2 x = in.position;
+        double th = in.heading;
+        for (int s = 1; s <= steps; ++s) {
+          if (s * dt <= turn_for + 1e-9) th += w * dt;
+          x += v * dt * Vec2(std::cos(th), std::sin(th));
+        }
+        const double J =
+            (x - slot_T).norm() + kTrackVelocityWeight * (v * Vec2(std::cos(th), std::sin(th)) - in.goal_velocity).norm();
+        if (J < best.cost) {
+          best.cost = J;
+          best.command = {v, w};
+        }
+      }
+    }
+  }
+  best.desired = (slot_T - in.position) / T;
+  return best;
+}
+
 ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, const UavParams& up,
                            const ArenaParams& arena) {
   ControlTerms t;

@@ -182,6 +182,7 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
   }
   in.has_goal = true;
   in.goal = mine->slot_position;
+  in.goal_is_slot = true;
   {
     const auto& members = A.clusters[static_cast<std::size_t>(mine->cluster)].target_ids;
     Vec2 v(0, 0);
@@ -372,7 +373,13 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
     if (desired_history_.size() == 3)
       desired = bezier_point({desired_history_[0], desired_history_[1], desired_history_[2]}, 0.5);
   }
-  const UnicycleCommand nominal = to_unicycle(desired, in.frame.heading, out.terms.speed_cap, p_.uav, p_.control);
+  UnicycleCommand nominal = to_unicycle(desired, in.frame.heading, out.terms.speed_cap, p_.uav, p_.control);
+  if (tracks_slot(ci, p_.control)) {
+    // Near its ring slot: the command chosen by where it leads (track_slot).
+    const SlotTrack track = track_slot(ci, out.terms.speed_cap, p_.uav, p_.control);
+    nominal = track.command;
+    desired = track.desired;
+  }
   const double desired_speed = desired.norm();
   const double heading_error = wrap_angle(std::atan2(desired.y(), desired.x()) - in.frame.heading);
   ci.turn_commit = turn_.before(heading_error, desired_speed, p_.control, p_.time.dt);

@@ -526,6 +526,10 @@ std::vector<Field> make_fields() {
             "when only hovering keeps the full margin (or obeys the one-step rule) but the law wants to move, move within a quarter of the margin (or let a neighbour gap shrink to 0.9 of it); when hovering itself is unsafe, let gaps shrink to a quarter (static obstacles) / half (neighbours) of the margin to escape"),
       field(control, "turn_after", &C::turn_after, non_negative(), "s",
             "a UAV that has hovered this long while the law wants it to move, its desired direction more than 60 deg off its heading, commits to turning the long way round until it points within 60 deg of it (at most 8 s); 0 = off"),
+      field(control, "track_range", &C::track_range, non_negative(), "m",
+            "within this distance of its ring slot a pursuer takes the command whose roll-out ends nearest the slot's predicted position, moving with it, instead of converting the law's velocity; 0 = off"),
+      field(control, "track_horizon", &C::track_horizon, positive(), "s",
+            "how far ahead the slot tracking rolls out each command"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),
       field(allocation, "r_form", &A::r_form, positive(), "m",

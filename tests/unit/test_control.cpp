@@ -300,6 +300,83 @@ TEST(ToUnicycle, LimitsHoldOverRandomSweep) {
   }
 }
 
+// ---------------------------------------------------------------- slot tracking
+
+ControlInput slot_input(double gx, double gy, double ux, double uy) {
+  ControlInput in;
+  in.position = Vec2(50, 50);
+  in.heading = 0.0;
+  in.has_goal = true;
+  in.goal_is_slot = true;
+  in.goal = Vec2(gx, gy);
+  in.goal_velocity = Vec2(ux, uy);
+  return in;
+}
+
+TEST(TrackSlot, HandValuesForAStillSlotAhead) {
+  // Slot 10 m straight ahead, still, T = 2 s. Straight at v ends at 2v m:
+  // J(v) = |2v - 10| + v, 10 - v below 5 m/s and 3v - 10 above, so the
+  // minimum is v = 5 m/s with J = 5 (any turn ends off the line, farther).
+  const ControlInput in = slot_input(60, 50, 0, 0);
+  ControlParams cp;
+  cp.track_horizon = 2.0;
+  const SlotTrack t = track_slot(in, 10.0, UavParams{}, cp);
+  EXPECT_NEAR(t.command.v, 5.0, kEps);
+  EXPECT_NEAR(t.command.omega, 0.0, kEps);
+  EXPECT_NEAR(t.cost, 5.0, 1e-9);
+  expect_vec(t.desired, 5.0, 0.0);
+  // The speed cap (safe braking) bounds it: J(v) = 10 - v up to the cap.
+  EXPECT_NEAR(track_slot(in, 3.0, UavParams{}, cp).command.v, 3.0, kEps);
+}
+
+TEST(TrackSlot, WaitsForASlotComingFromBehind) {
+  // 6 m ahead of its slot, which comes along the heading at 3 m/s: it is
+  // where the UAV is in 2 s. Hovering: J = 0 + |0 - 3| = 3; straight at
+  // 1 m/s: 2 + 2 = 4; every turn ends farther off. The law (k_att 1 plus
+  // the feed-forward: -6 + 3 = -3 m/s, behind) loops round instead.
+  const ControlInput in = slot_input(44, 50, 3, 0);
+  const ControlParams cp;
+  const UavParams up;
+  const SlotTrack t = track_slot(in, up.v_max, up, cp);
+  EXPECT_EQ(t.command.v, 0.0);
+  EXPECT_EQ(t.command.omega, 0.0);
+  EXPECT_NEAR(t.cost, 3.0, 1e-9);
+  const UnicycleCommand law = to_unicycle(Vec2(-3, 0), in.heading, up.v_max, up, cp);
+  EXPECT_GT(law.v, 0.0);
+  EXPECT_GT(std::abs(law.omega), 0.0);
+}
+
+TEST(TrackSlot, TurnsTheWayThatEndsBesideAMovingSlot) {
+  // Slot 8 m to the left, moving left (+y) at 4 m/s: the best command turns
+  // left (omega > 0), and ends nearer the slot's place in 2 s, (50, 66),
+  // than going straight on or hovering do.
+  const ControlInput in = slot_input(50, 58, 0, 4);
+  const ControlParams cp;
+  const UavParams up;
+  const SlotTrack t = track_slot(in, up.v_max, up, cp);
+  EXPECT_GT(t.command.omega, 0.0);
+  EXPECT_GT(t.command.v, 0.0);
+  // Hovering: |(50,50) - (50,66)| + 4 = 20; its cost must be well below.
+  EXPECT_LT(t.cost, 10.0);
+}
+
+TEST(TrackSlot, AppliesOnlyToARingSlotWithinRange) {
+  ControlParams cp;  // track_range 20 m
+  ControlInput in = slot_input(60, 50, 0, 0);
+  EXPECT_TRUE(tracks_slot(in, cp));
+  in.goal = Vec2(70, 50);  // 20 m: not within
+  EXPECT_FALSE(tracks_slot(in, cp));
+  in.goal = Vec2(60, 50);
+  in.goal_is_slot = false;  // a search goal
+  EXPECT_FALSE(tracks_slot(in, cp));
+  in.goal_is_slot = true;
+  in.has_goal = false;
+  EXPECT_FALSE(tracks_slot(in, cp));
+  in.has_goal = true;
+  cp.track_range = 0.0;  // off
+  EXPECT_FALSE(tracks_slot(in, cp));
+}
+
 // ---------------------------------------------------------------- compute_terms
 
 TEST(ComputeTerms, RotationalFieldFollowsTheRepulsionNearAnObstacle) {

@@ -97,6 +97,8 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(control.k_heading);
   ROUNDUP_EXPECT_FIELD(control.v_turn_min);
   ROUNDUP_EXPECT_FIELD(control.turn_after);
+  ROUNDUP_EXPECT_FIELD(control.track_range);
+  ROUNDUP_EXPECT_FIELD(control.track_horizon);
   ROUNDUP_EXPECT_FIELD(control.smoothing);
   ROUNDUP_EXPECT_FIELD(allocation.k);
   ROUNDUP_EXPECT_FIELD(allocation.r_form);
@@ -363,6 +365,8 @@ Params unusual_params() {
   p.control.k_heading = 3.1;
   p.control.v_turn_min = 2.1;
   p.control.turn_after = 2.5;
+  p.control.track_range = 21;
+  p.control.track_horizon = 2.1;
   p.control.smoothing = true;
   p.allocation.k = 2;
   p.allocation.r_form = 21;
@@ -399,7 +403,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 101u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 103u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;

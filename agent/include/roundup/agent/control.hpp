@@ -42,6 +42,7 @@ struct ControlInput {
   bool has_goal = false;
   Vec2 goal{0, 0};         ///< slot position, m
   Vec2 goal_velocity{0, 0};///< m/s, how the slot moves (its cluster's velocity), fed forward
+  bool goal_is_slot = false;///< the goal is a ring slot (not a search goal): slot tracking applies
   SwarmView swarm;
   std::vector<NeighbourView> uavs;     ///< sensed mission UAVs (not itself)
   std::vector<NeighbourView> targets;  ///< sensed target UAVs (kept clear of)
@@ -155,6 +156,26 @@ class TurnCommitment {
   double dt_ = 0.1;
   int side_ = 0;
 };
+
+/// Slot tracking (ours; `control.track_range`, `control.track_horizon`).
+/// Of the unicycle commands (v in 11 steps of v_max / 10 up to `v_cap`,
+/// omega in 9 steps of +-v / R_min), each held for the horizon T or turned
+/// for 0.5 s / 1 s and then straight, the one that minimises
+///   J = |x(T) - (goal + goal_velocity T)| + kTrackVelocityWeight |v(T) - goal_velocity|
+/// (where it ends against where the slot will be, and how it then moves
+/// against how the slot moves; ties: the first in that order, so slower
+/// before faster). `desired` is the mean velocity that reaches the slot's
+/// predicted position in T (what the safety layer ranks other commands by).
+struct SlotTrack {
+  UnicycleCommand command;
+  Vec2 desired{0, 0};
+  double cost = 0;
+};
+constexpr double kTrackVelocityWeight = 1.0;  ///< s: 1 m/s of mismatch weighs 1 m
+SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, const ControlParams& cp);
+/// Whether slot tracking replaces the law's command: the goal is a ring
+/// slot within `control.track_range` (> 0).
+bool tracks_slot(const ControlInput& in, const ControlParams& cp);
 
 /// The whole control law of one tick.
 ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, const UavParams& up,

@@ -173,6 +173,14 @@ struct ControlParams {
   /// Stuck pursuers were the first cause of the dispersed timeouts
   /// (docs/design-notes.md, "A committed turn").
   double turn_after = 2.0;
+  /// m (ours): within this distance of its ring slot a pursuer takes the
+  /// unicycle command whose roll-out over `track_horizon` ends nearest the
+  /// slot's predicted position, moving with it (agent::track_slot), instead
+  /// of converting the law's velocity; 0 = off. The law's P-conversion loops
+  /// round a slot that moves (R_min 5 m); docs/design-notes.md, "Slot
+  /// tracking".
+  double track_range = 20.0;
+  double track_horizon = 2.0;  ///< s, the roll-out of track_slot
 };
 
 /// Allocation (section 3.2-3.3 of the main paper).

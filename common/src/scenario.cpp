@@ -528,7 +528,8 @@ std::vector<Field> make_fields() {
             "a UAV that has hovered this long while the law wants it to move, its desired direction more than 60 deg off its heading, commits to turning the long way round until it points within 60 deg of it (at most 8 s); 0 = off"),
       field(control, "track_range", &C::track_range, non_negative(), "m",
             "within this distance of its ring slot a pursuer takes the command whose roll-out ends nearest the slot's predicted position, moving with it, instead of converting the law's velocity; 0 = off"),
-      field(control, "track_horizon", &C::track_horizon, positive(), "s",
+      // Bounded: the roll-out steps 0.1 s at a time, 9 x 11 x 3 times a tick.
+      field(control, "track_horizon", &C::track_horizon, open_closed(0, 10), "s",
             "how far ahead the slot tracking rolls out each command"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),

@@ -184,6 +184,8 @@ SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, 
   best.cost = INFINITY;
   for (int iv = 0; iv <= 10; ++iv) {
     const double v = std::min(up.v_max * iv / 10.0, v_cap);
+    // Speeds above the cap repeat the capped one (same paths, same costs).
+    if (iv > 0 && v <= std::min(up.v_max * (iv - 1) / 10.0, v_cap)) break;
     const double w_max = up.r_min > 0.0 ? v / up.r_min : 0.0;  // (1)-(2)
     for (int iw = -4; iw <= 4 && (v > 0.0 || iw == -4); ++iw) {
       const double w = v > 0.0 ? w_max * iw / 4.0 : 0.0;
@@ -191,12 +193,17 @@ SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, 
         if ((iw == 0 || v <= 0.0) && turn_for != T) continue;  // the same path
         Vec2 x = in.position;
         double th = in.heading;
+        Vec2 dir(std::cos(th), std::sin(th));
         for (int s = 1; s <= steps; ++s) {
-          if (s * dt <= turn_for + 1e-9) th += w * dt;
-          x += v * dt * Vec2(std::cos(th), std::sin(th));
+          // Cosine and sine only while the heading turns (the straight part
+          // keeps the last ones: the same values).
+          if (s * dt <= turn_for + 1e-9 && w != 0.0) {
+            th += w * dt;
+            dir = Vec2(std::cos(th), std::sin(th));
+          }
+          x += v * dt * dir;
         }
-        const double J =
-            (x - slot_T).norm() + kTrackVelocityWeight * (v * Vec2(std::cos(th), std::sin(th)) - in.goal_velocity).norm();
+        const double J = (x - slot_T).norm() + kTrackVelocityWeight * (v * dir - in.goal_velocity).norm();
         if (J < best.cost) {
           best.cost = J;
           best.command = {v, w};

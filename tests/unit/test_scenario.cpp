@@ -506,6 +506,10 @@ TEST(ScenarioError, OutOfRange) {
   EXPECT_EQ(parse_error("time:\n  dt: 1.5\n"), "s.yaml: time.dt = 1.5: must be in (0, 1]");
   EXPECT_EQ(parse_error("control:\n  track_horizon: 20\n"),
             "s.yaml: control.track_horizon = 20: must be in (0, 10]");
+  EXPECT_EQ(parse_error("control:\n  safety_horizon: 1e9\n"),
+            "s.yaml: control.safety_horizon = 1e+09: must be in [0, 10]");
+  EXPECT_EQ(parse_error("control:\n  hover_horizon: 11\n"),
+            "s.yaml: control.hover_horizon = 11: must be in [0, 10]");
   EXPECT_EQ(parse_error("uav:\n  v_max: -3\n"), "s.yaml: uav.v_max = -3: must be > 0");
   EXPECT_EQ(parse_error("obstacles:\n  static_count: -1\n"),
             "s.yaml: obstacles.static_count = -1: must be in [0, 1000]");

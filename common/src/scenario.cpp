@@ -408,6 +408,8 @@ std::vector<Field> make_fields() {
       field(start, "max", &StartParams::max, positive(), "m", "upper corner of the start square"),
       field(start, "clearance", &StartParams::clearance, non_negative(), "m",
             "free space around every start (bodies and obstacles)"),
+      field(start, "dynamic_lead", &StartParams::dynamic_lead, closed(0, 60), "s",
+            "starts keep start.clearance from each dynamic obstacle's path over this long"),
 
       field(uav, "count", &U::count, closed(1, 100), "", "mission UAVs (ids 1..count)"),
       field(uav, "v_max", &U::v_max, positive(), "m/s", "top speed of a mission UAV"),

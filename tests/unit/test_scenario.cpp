@@ -43,6 +43,7 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(start.min);
   ROUNDUP_EXPECT_FIELD(start.max);
   ROUNDUP_EXPECT_FIELD(start.clearance);
+  ROUNDUP_EXPECT_FIELD(start.dynamic_lead);
   ROUNDUP_EXPECT_FIELD(uav.count);
   ROUNDUP_EXPECT_FIELD(uav.v_max);
   ROUNDUP_EXPECT_FIELD(uav.r_min);
@@ -311,6 +312,7 @@ Params unusual_params() {
   p.start.min = 10.000000000000002;
   p.start.max = 199.99999999999997;
   p.start.clearance = 1e-7 * 3.14159265358979;
+  p.start.dynamic_lead = 2.7182818284590451;
   p.uav.count = 11;
   p.uav.v_max = 9.8765432109876543;
   p.uav.r_min = 4.4;
@@ -403,7 +405,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 103u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 104u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;

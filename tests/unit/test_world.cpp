@@ -212,6 +212,16 @@ TEST(Placement, IdsAndRoster) {
   EXPECT_EQ(w.trajectory().size(), 12u);  // tick 0 recorded
 }
 
+/// Smallest surface gap between a body at its start and a dynamic obstacle
+/// moving at its drawn velocity over the next `lead` s (steps of 0.1 s);
+/// infinite for a static one.
+double path_gap(const Body& b, const Obstacle& o, double lead) {
+  double gap = INFINITY;
+  for (int s = 1; o.dynamic && s * 0.1 <= lead + 1e-9; ++s)
+    gap = std::min(gap, (b.position - (o.position + o.velocity * (0.1 * s))).norm() - o.radius - b.radius);
+  return gap;
+}
+
 TEST(Placement, DefaultParamsRespectClearancesForSeeds1To20) {
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -237,6 +247,10 @@ TEST(Placement, DefaultParamsRespectClearancesForSeeds1To20) {
       EXPECT_LE(b.position.y(), p.start.max);
       for (const Obstacle& o : obs)
         EXPECT_GE((b.position - o.position).norm() - o.radius - b.radius, p.start.clearance - 1e-9);
+      // start.dynamic_lead: clear of each dynamic obstacle's next 3 s too.
+      for (const Obstacle& o : obs)
+        EXPECT_GE(path_gap(b, o, p.start.dynamic_lead), p.start.clearance - 1e-9)
+            << "body " << b.id << ", obstacle " << o.id;
       for (const Body& c : w.bodies()) {
         if (c.id <= b.id) continue;
         const double d = (b.position - c.position).norm();
@@ -250,6 +264,21 @@ TEST(Placement, DefaultParamsRespectClearancesForSeeds1To20) {
       }
     }
   }
+}
+
+// Without the lead, starts do land in a dynamic obstacle's way (so the check
+// above is what keeps them out, not luck).
+TEST(Placement, WithoutDynamicLeadSomeStartLiesInADynamicObstaclesPath) {
+  int in_path = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    Params p;
+    p.seed = seed;
+    p.start.dynamic_lead = 0.0;
+    World w(p);
+    for (const Body& b : w.bodies())
+      for (const Obstacle& o : w.obstacles()) in_path += path_gap(b, o, 3.0) < p.start.clearance;
+  }
+  EXPECT_GT(in_path, 0);
 }
 
 /// Single-linkage clusters of the target starts at threshold r_form.

@@ -85,6 +85,25 @@ bool clear_of(const Vec2& c, double r, const std::vector<Obstacle>& obstacles, d
   return true;
 }
 
+/// A start keeps `clearance` from every obstacle and, for a dynamic one,
+/// from where its drawn velocity takes it within `lead` seconds (ours,
+/// `start.dynamic_lead`). A UAV starts hovering, and a unicycle cannot turn
+/// in place: one drawn 5 m in front of a dynamic obstacle that comes at it,
+/// its nose towards it, is hit before it can turn away (a turn of radius
+/// R_min 5 m sweeps 5 m forward). Those starts were 3 of the 13 collision
+/// runs of 13 scenarios x 400 seeds, all within the first second.
+bool start_clear_of(const Vec2& c, double r, const std::vector<Obstacle>& obstacles, double clearance,
+                    double lead) {
+  if (!clear_of(c, r, obstacles, clearance)) return false;
+  constexpr double kStep = 0.1;  // s
+  for (const Obstacle& o : obstacles) {
+    if (!o.dynamic) continue;
+    for (int s = 1; s * kStep <= lead + 1e-9; ++s)
+      if (surface_gap(c, r, o.position + o.velocity * (s * kStep), o.radius) < clearance) return false;
+  }
+  return true;
+}
+
 /// Non-overlapping obstacles with centres uniform in the start box.
 std::vector<Obstacle> place_obstacles(Rng& rng, const Params& p, int count, double radius,
                                       bool dynamic, const std::vector<Obstacle>& existing,
@@ -132,7 +151,7 @@ std::vector<Vec2> place_mission(Rng& rng, const Params& p, const std::vector<Obs
       ok = false;
       for (int d = 0; d < kDrawsPerItem && !ok; ++d) {
         const Vec2 c = draw_in_box(rng, p.start);
-        if (!clear_of(c, r, obstacles, clr)) continue;
+        if (!start_clear_of(c, r, obstacles, clr, p.start.dynamic_lead)) continue;
         bool free = true;
         for (const Vec2& q : out) free = free && surface_gap(c, r, q, r) >= clr;
         if (!free) continue;
@@ -214,7 +233,8 @@ std::vector<Vec2> place_targets(Rng& rng, const Params& p, const std::vector<Obs
                                 ? 2.0 * r_form + max_size * p.target.formation_spacing
                                 : 0.0;
   auto member_ok = [&](const Vec2& c, const std::vector<Vec2>& placed) {
-    if (!in_box(c, p.start) || !clear_of(c, r, obstacles, p.start.clearance)) return false;
+    if (!in_box(c, p.start) || !start_clear_of(c, r, obstacles, p.start.clearance, p.start.dynamic_lead))
+      return false;
     for (const Vec2& q : mission)
       if ((c - q).norm() < from_uavs) return false;
     for (const Vec2& q : placed)

@@ -40,6 +40,7 @@ struct StartParams {
   double min = 20.0;        ///< m, starts are uniform in [min,max]^2
   double max = 180.0;       ///< m
   double clearance = 5.0;   ///< m, free space around every start
+  double dynamic_lead = 3.0;///< s, starts keep `clearance` from dynamic obstacles this long
 };
 
 struct UavParams {

@@ -182,6 +182,21 @@ SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, 
   const Vec2 slot_T = in.goal + in.goal_velocity * T;
   SlotTrack best;
   best.cost = INFINITY;
+  // Near the slot the law's obstacle repulsion (14) no longer shapes the
+  // command: a roll-out that comes within cp.track_clearance of an obstacle
+  // (a dynamic one at its sensed velocity) costs kTrackClearanceWeight per
+  // metre short. Without it tracking led pursuers along obstacles and into
+  // the gap between a static and a moving one (group-mixed seed 20). 13
+  // scenarios x seeds 1-400, track_clearance 0 (off) / 4 / 6 / 8 m:
+  // collision runs 11 / 7 / 7 / 14, successes 5163 / 5165 / 5172 / 5154
+  // (docs/design-notes.md, "Slot tracking"). Only obstacles the roll-outs
+  // can come that close to are checked.
+  const double C = cp.track_clearance;
+  std::vector<ObstacleView> near;
+  if (C > 0.0)
+    for (const auto& o : in.obstacles)
+      if ((o.position - in.position).norm() - o.radius - up.radius < C + (up.v_max + o.velocity.norm()) * T)
+        near.push_back(o);
   for (int iv = 0; iv <= 10; ++iv) {
     const double v = std::min(up.v_max * iv / 10.0, v_cap);
     // Speeds above the cap repeat the capped one (same paths, same costs).
@@ -194,6 +209,7 @@ SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, 
         Vec2 x = in.position;
         double th = in.heading;
         Vec2 dir(std::cos(th), std::sin(th));
+        double closest = INFINITY;  // the roll-out's smallest obstacle clearance
         for (int s = 1; s <= steps; ++s) {
           // Cosine and sine only while the heading turns (the straight part
           // keeps the last ones: the same values).
@@ -202,8 +218,11 @@ SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, 
             dir = Vec2(std::cos(th), std::sin(th));
           }
           x += v * dt * dir;
+          for (const auto& o : near)
+            closest = std::min(closest, (x - (o.position + o.velocity * (s * dt))).norm() - o.radius - up.radius);
         }
-        const double J = (x - slot_T).norm() + kTrackVelocityWeight * (v * dir - in.goal_velocity).norm();
+        double J = (x - slot_T).norm() + kTrackVelocityWeight * (v * dir - in.goal_velocity).norm();
+        if (closest < C) J += kTrackClearanceWeight * (C - closest);
         if (J < best.cost) {
           best.cost = J;
           best.command = {v, w};

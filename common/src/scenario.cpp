@@ -533,6 +533,8 @@ std::vector<Field> make_fields() {
       // Bounded: the roll-out steps 0.1 s at a time, 9 x 11 x 3 times a tick.
       field(control, "track_horizon", &C::track_horizon, open_closed(0, 10), "s",
             "how far ahead the slot tracking rolls out each command"),
+      field(control, "track_clearance", &C::track_clearance, non_negative(), "m",
+            "slot tracking's roll-outs that come closer than this to an obstacle cost 4 per metre short of it; 0 = off"),
 
       field(allocation, "k", &A::k, at_least(1), "", "pursuers per target (25)"),
       field(allocation, "r_form", &A::r_form, positive(), "m",

@@ -329,6 +329,29 @@ TEST(TrackSlot, HandValuesForAStillSlotAhead) {
   EXPECT_NEAR(track_slot(in, 3.0, UavParams{}, cp).command.v, 3.0, kEps);
 }
 
+TEST(TrackSlot, KeepsTrackClearanceFromAnObstacleBesideTheWay) {
+  // The still slot 10 m ahead as above, with a static obstacle (radius 2 m)
+  // 4 m to the right of it. Straight at 5 m/s ends 4 - 2 - 1 = 1 m from it:
+  // J = 5 + 4 x (4 - 1) = 17. Hovering, 7.77 m from it, costs 10 and no
+  // penalty, so the best costs at most 10 and is not the straight one; it
+  // does not turn towards the obstacle. With track_clearance 0 the obstacle
+  // does not count: v = 5 m/s straight, J = 5.
+  ControlInput in = slot_input(60, 50, 0, 0);
+  in.obstacles.push_back(ObstacleView{Vec2(60, 46), Vec2(0, 0), 2.0});
+  ControlParams cp;
+  cp.track_horizon = 2.0;
+  cp.track_clearance = 4.0;
+  const SlotTrack t = track_slot(in, 10.0, UavParams{}, cp);
+  EXPECT_LE(t.cost, 10.0 + 1e-9);
+  EXPECT_GE(t.command.omega, 0.0);
+  EXPECT_FALSE(std::abs(t.command.v - 5.0) < kEps && std::abs(t.command.omega) < kEps);
+  cp.track_clearance = 0.0;
+  const SlotTrack off = track_slot(in, 10.0, UavParams{}, cp);
+  EXPECT_NEAR(off.command.v, 5.0, kEps);
+  EXPECT_NEAR(off.command.omega, 0.0, kEps);
+  EXPECT_NEAR(off.cost, 5.0, 1e-9);
+}
+
 TEST(TrackSlot, WaitsForASlotComingFromBehind) {
   // 6 m ahead of its slot, which comes along the heading at 3 m/s: it is
   // where the UAV is in 2 s. Hovering: J = 0 + |0 - 3| = 3; straight at

@@ -100,6 +100,7 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(control.turn_after);
   ROUNDUP_EXPECT_FIELD(control.track_range);
   ROUNDUP_EXPECT_FIELD(control.track_horizon);
+  ROUNDUP_EXPECT_FIELD(control.track_clearance);
   ROUNDUP_EXPECT_FIELD(control.smoothing);
   ROUNDUP_EXPECT_FIELD(allocation.k);
   ROUNDUP_EXPECT_FIELD(allocation.r_form);
@@ -369,6 +370,7 @@ Params unusual_params() {
   p.control.turn_after = 2.5;
   p.control.track_range = 21;
   p.control.track_horizon = 2.1;
+  p.control.track_clearance = 6.2;
   p.control.smoothing = true;
   p.allocation.k = 2;
   p.allocation.r_form = 21;
@@ -405,7 +407,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 104u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 105u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;

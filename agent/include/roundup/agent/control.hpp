@@ -162,9 +162,12 @@ class TurnCommitment {
 /// omega in 9 steps of +-v / R_min), each held for the horizon T or turned
 /// for 0.5 s / 1 s and then straight, the one that minimises
 ///   J = |x(T) - (goal + goal_velocity T)| + kTrackVelocityWeight |v(T) - goal_velocity|
-/// (where it ends against where the slot will be, and how it then moves
-/// against how the slot moves; ties: the first in that order, so slower
-/// before faster). `desired` is the mean velocity that reaches the slot's
+///       + kTrackClearanceWeight max(0, cp.track_clearance - c)
+/// (where it ends against where the slot will be, how it then moves
+/// against how the slot moves, and how close it comes to an obstacle: c is
+/// the roll-out's smallest obstacle clearance, dynamic obstacles moving at
+/// their sensed velocity; ties: the first in that order, so slower before
+/// faster). `desired` is the mean velocity that reaches the slot's
 /// predicted position in T (what the safety layer ranks other commands by).
 struct SlotTrack {
   UnicycleCommand command;
@@ -172,6 +175,7 @@ struct SlotTrack {
   double cost = 0;
 };
 constexpr double kTrackVelocityWeight = 1.0;  ///< s: 1 m/s of mismatch weighs 1 m
+constexpr double kTrackClearanceWeight = 4.0; ///< 1 m short of track_clearance weighs 4 m
 SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, const ControlParams& cp);
 /// Whether slot tracking replaces the law's command: the goal is a ring
 /// slot within `control.track_range` (> 0).

@@ -182,6 +182,11 @@ struct ControlParams {
   /// tracking".
   double track_range = 20.0;
   double track_horizon = 2.0;  ///< s, the roll-out of track_slot
+  /// m (ours): a slot-tracking roll-out that comes closer than this to an
+  /// obstacle costs kTrackClearanceWeight per metre it is short of it (the
+  /// law's obstacle repulsion, which tracking replaces near the slot, kept
+  /// in another form); 0 = off.
+  double track_clearance = 6.0;
 };
 
 /// Allocation (section 3.2-3.3 of the main paper).

@@ -349,7 +349,8 @@ TEST(Placement, FailureNamesWhatDidNotFit) {
     const std::string what = e.what();
     EXPECT_NE(
         what.find(
-            "cannot place 400 mission UAVs with clearance 5 m in [20,180]^2 among 15 obstacles"),
+            "cannot place 400 mission UAVs with clearance 5 m in [20,180]^2 among 15 obstacles, each start "
+            "also clear of the dynamic obstacles' next 3 s (start.dynamic_lead)"),
         std::string::npos)
         << what;
   }

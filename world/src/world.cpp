@@ -104,6 +104,15 @@ bool start_clear_of(const Vec2& c, double r, const std::vector<Obstacle>& obstac
   return true;
 }
 
+/// For the placement errors: what start_clear_of asks of dynamic obstacles.
+std::string lead_text(const Params& p, const std::vector<Obstacle>& obstacles) {
+  const bool any_dynamic =
+      std::any_of(obstacles.begin(), obstacles.end(), [](const Obstacle& o) { return o.dynamic; });
+  if (!any_dynamic || p.start.dynamic_lead <= 0.0) return "";
+  return ", each start also clear of the dynamic obstacles' next " + num(p.start.dynamic_lead) +
+         " s (start.dynamic_lead)";
+}
+
 /// Non-overlapping obstacles with centres uniform in the start box.
 std::vector<Obstacle> place_obstacles(Rng& rng, const Params& p, int count, double radius,
                                       bool dynamic, const std::vector<Obstacle>& existing,
@@ -163,7 +172,8 @@ std::vector<Vec2> place_mission(Rng& rng, const Params& p, const std::vector<Obs
   }
   throw std::runtime_error(
       "cannot place " + std::to_string(p.uav.count) + " mission UAVs with clearance " + num(clr) +
-      " m in " + box_text(p.start) + " among " + std::to_string(obstacles.size()) + " obstacles");
+      " m in " + box_text(p.start) + " among " + std::to_string(obstacles.size()) + " obstacles" +
+      lead_text(p, obstacles));
 }
 
 /// Offsets of a compact formation with `spacing` between neighbours: the
@@ -421,7 +431,7 @@ World::World(const Params& p) : p_(p), impl_(std::make_shared<Impl>(p)) {
         num(std::max(kTargetMinFromUavs, p_.mission.capture_radius + p_.start.clearance)) +
         " m from every mission UAV, clearance " + num(p_.start.clearance) + " m) in " +
         box_text(p_.start) + " among " + std::to_string(obstacles_.size()) + " obstacles and " +
-        std::to_string(p_.uav.count) + " mission UAVs");
+        std::to_string(p_.uav.count) + " mission UAVs" + lead_text(p_, obstacles_));
 
   for (int i = 0; i < p_.uav.count; ++i) {
     Body b;

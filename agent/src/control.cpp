@@ -27,6 +27,13 @@ constexpr double kTiny = 1e-9;
 // velocity prediction in the safety roll-out.
 constexpr double kUnsureSpeed = 1.0;
 
+/// Surface-to-body gap at x to obstacle o moved t seconds along its
+/// (sensed) velocity; body_radius is the UAV's. The roll-outs of the safety
+/// layer, hovering and slot tracking all measure clearance this way.
+double predicted_gap(const Vec2& x, const ObstacleView& o, double t, double body_radius) {
+  return (x - (o.position + o.velocity * t)).norm() - o.radius - body_radius;
+}
+
 /// (14) magnitude beta * (D_max - d)^2 / d^3 for a surface distance d
 /// (floored), zero at or beyond D_max, capped at kMaxRepulsion.
 double repulsion_magnitude(double d, double gain, double range) {
@@ -219,7 +226,7 @@ SlotTrack track_slot(const ControlInput& in, double v_cap, const UavParams& up, 
           }
           x += v * dt * dir;
           for (const auto& o : near)
-            closest = std::min(closest, (x - (o.position + o.velocity * (s * dt))).norm() - o.radius - up.radius);
+            closest = std::min(closest, predicted_gap(x, o, s * dt, up.radius));
         }
         double J = (x - slot_T).norm() + kTrackVelocityWeight * (v * dir - in.goal_velocity).norm();
         if (closest < C) J += kTrackClearanceWeight * (C - closest);
@@ -390,7 +397,7 @@ std::array<double, N> rollout_clearances(const ControlInput& in, double v, doubl
     double worst = INFINITY;
     for (const auto& o : in.obstacles) {
       const double unsure = o.velocity.squaredNorm() > 0 ? cp.obstacle_unsure * t : 0.0;
-      worst = std::min(worst, (x - (o.position + o.velocity * t)).norm() - o.radius - up.radius - unsure);
+      worst = std::min(worst, predicted_gap(x, o, t, up.radius) - unsure);
     }
     for (const auto& n : in.uavs)
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
@@ -453,8 +460,7 @@ double hover_clearance(const ControlInput& in, const ControlParams& cp, const Ua
     if (o.velocity.squaredNorm() <= 0) continue;  // static: hovering keeps its distance
     for (int s = 1; s <= steps; ++s) {
       const double t = s * dt;
-      worst = std::min(worst, (in.position - (o.position + o.velocity * t)).norm() - o.radius - up.radius -
-                                  cp.obstacle_unsure * t);
+      worst = std::min(worst, predicted_gap(in.position, o, t, up.radius) - cp.obstacle_unsure * t);
     }
   }
   return worst;

@@ -373,12 +373,14 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
     if (desired_history_.size() == 3)
       desired = bezier_point({desired_history_[0], desired_history_[1], desired_history_[2]}, 0.5);
   }
-  UnicycleCommand nominal = to_unicycle(desired, in.frame.heading, out.terms.speed_cap, p_.uav, p_.control);
+  UnicycleCommand nominal;
   if (tracks_slot(ci, p_.control)) {
     // Near its ring slot: the command chosen by where it leads (track_slot).
     const SlotTrack track = track_slot(ci, out.terms.speed_cap, p_.uav, p_.control);
     nominal = track.command;
     desired = track.desired;
+  } else {
+    nominal = to_unicycle(desired, in.frame.heading, out.terms.speed_cap, p_.uav, p_.control);
   }
   const double desired_speed = desired.norm();
   const double heading_error = wrap_angle(std::atan2(desired.y(), desired.x()) - in.frame.heading);

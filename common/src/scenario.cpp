@@ -333,6 +333,10 @@ const std::vector<Order>& orders() {
       {"control.r2", "<", "control.r3"},
       {"control.v_turn_min", "<=", "uav.v_max"},
       {"target.v_turn_min", "<=", "target.v_max"},
+      // Lockstep: an agent waits up to peer_wait for a peer's last messages
+      // (a killed peer's never come) before it commands; a tick deadline no
+      // longer than that would declare the waiting survivors lost.
+      {"runtime.peer_wait", "<", "runtime.tick_deadline"},
   };
   return kOrders;
 }

@@ -541,6 +541,15 @@ TEST(ScenarioError, RadiiMustBeOrdered) {
   EXPECT_NO_THROW(parse_scenario("control:\n  r1: 9.99\n", "s.yaml"));
 }
 
+TEST(ScenarioError, PeerWaitMustBeShorterThanTheTickDeadline) {
+  // Survivors waiting peer_wait for a killed peer would miss the deadline.
+  EXPECT_EQ(parse_error("runtime:\n  tick_deadline: 0.4\n"),
+            "s.yaml: runtime.peer_wait = 0.5: must be < runtime.tick_deadline (0.4)");
+  EXPECT_EQ(parse_error("runtime:\n  peer_wait: 2\n"),
+            "s.yaml: runtime.peer_wait = 2: must be < runtime.tick_deadline (2)");
+  EXPECT_NO_THROW(parse_scenario("runtime:\n  tick_deadline: 0.4\n  peer_wait: 0.2\n", "s.yaml"));
+}
+
 TEST(ScenarioError, SearchCellMustNotGiveTooManyCells) {
   EXPECT_EQ(parse_error("allocation:\n  search_cell: 1\n"),
             "s.yaml: allocation.search_cell = 1: gives 40000 cells over the 200 x 200 m arena, at most 10000 "

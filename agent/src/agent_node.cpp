@@ -133,8 +133,8 @@ int AgentApp::run() {
   const auto log_live_changes = [&](int64_t tick, const std::vector<int>& live) {
     if (tick <= last_live_tick) return;
     if (last_live_tick >= 0) {
-      for (int id : last_live)
-        if (!std::binary_search(live.begin(), live.end(), id))
+      for (int id : last_live)  // this UAV itself: dds::StillHere says it
+        if (id != opt_.id && !std::binary_search(live.begin(), live.end(), id))
           spdlog::warn("tick {}: uav {} is no longer live (declared lost by the world); allocating without it",
                        tick, id);
       for (int id : live)
@@ -144,6 +144,7 @@ int AgentApp::run() {
     last_live = live;
     last_live_tick = tick;
   };
+  dds::StillHere still_here(opt_.id);
   Edge edge = Edge::from(p, joined.info->roster);
   RejectLog rejects;
   std::vector<dds::fdds::InstanceHandle_t> from;
@@ -192,7 +193,13 @@ int AgentApp::run() {
       if (first_clock && !running_live && !c.finished() && c.tick() > 0)
         spdlog::info("joined a run under way (a restart): {} UAVs live", live.size());
       first_clock = false;
-      if (!c.finished()) log_live_changes(c.tick(), live);
+      if (!c.finished()) {
+        log_live_changes(c.tick(), live);
+        if (still_here.on_clock(c.tick(), live, steady::now())) {
+          msg::Command sh = dds::to_msg(Command{opt_.id, kStillHereTick, 0.0, 0.0});
+          command_w->write(&sh);
+        }
+      }
       edge.tick = std::max(edge.tick, c.tick());
       clocks[c.tick()] = std::move(live);
       while (clocks.size() > 8) clocks.erase(clocks.begin());
@@ -207,6 +214,9 @@ int AgentApp::run() {
       if (frames.size() == 1) frame_arrived = steady::now();
       while (frames.size() > 64) frames.erase(std::prev(frames.end()));  // never more than a few are pending
     }
+    // Declared lost while it ran (a stall): the frames of before are stale,
+    // and in lockstep each would wait peer_wait for peers that moved on.
+    frames.erase(frames.begin(), frames.upper_bound(still_here.stale_through()));
     from.clear();
     dds::take_all(perception_r, perception_in, from);
     for (std::size_t i = 0; i < perception_in.size(); ++i) {

@@ -109,6 +109,31 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
   return out;
 }
 
+bool StillHere::on_clock(int64_t tick, const std::vector<int>& live, clock::time_point now) {
+  if (tick < newest_) return false;  // an older clock, taken late: the newest one rules
+  newest_ = tick;
+  const bool in = std::binary_search(live.begin(), live.end(), self_);
+  if (in) {
+    if (asking_) spdlog::info("tick {}: the world took this UAV back; live again", tick);
+    asking_ = false;
+    was_live_ = true;
+    return false;
+  }
+  if (!was_live_) return false;
+  stale_through_ = tick;
+  if (!asking_) {
+    spdlog::warn("tick {}: the world declared this UAV lost, but its process runs (it had stalled); "
+                 "saying it is still here until it is taken back",
+                 tick);
+    asking_ = true;
+    last_sent_ = now;
+    return true;
+  }
+  if (std::chrono::duration<double>(now - last_sent_).count() < every_s_) return false;
+  last_sent_ = now;
+  return true;
+}
+
 std::string uav_participant(int uav_id) {
   return participant_name(is_target_id(uav_id) ? "target" : "agent", uav_id);
 }

@@ -83,7 +83,7 @@ Reject validate(const Command& c, const Edge& e) {
   Role r;
   ROUNDUP_CHECK(e.role_of(c.uav_id, r), Reject::UnknownId);
   ROUNDUP_CHECK(is_finite(c.v) && is_finite(c.omega), Reject::NotFinite);
-  if (c.tick == -1) return Reject::Ok;  // the start-up hello
+  if (c.tick == kHelloTick || c.tick == kStillHereTick) return Reject::Ok;
   return tick_window(c.tick, e);
 }
 

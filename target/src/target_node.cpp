@@ -53,6 +53,7 @@ int TargetApp::run() {
   steady::time_point world_lost_at{};
   // Validation at the edge (validate.hpp): only the world's clock and
   // well-formed frames of this target reach the escape behaviour.
+  dds::StillHere still_here(opt_.id);
   Edge edge = Edge::from(p, joined.info->roster);
   RejectLog rejects;
   std::vector<dds::fdds::InstanceHandle_t> from;
@@ -70,6 +71,10 @@ int TargetApp::run() {
         continue;
       edge.tick = std::max(edge.tick, c.tick());
       finished = finished || c.finished();
+      if (!c.finished() && still_here.on_clock(c.tick(), live, steady::now())) {
+        msg::Command sh = dds::to_msg(Command{opt_.id, kStillHereTick, 0.0, 0.0});
+        command_w->write(&sh);
+      }
     }
     if (finished) {
       spdlog::info("the world ended the run");
@@ -80,8 +85,9 @@ int TargetApp::run() {
     std::optional<SensorFrame> newest;
     for (std::size_t i = 0; i < sensor_in.size(); ++i) {
       SensorFrame f = dds::from_msg(sensor_in[i]);
+      // A frame written before the world declared it lost is stale (dds::StillHere).
       if (dds::accept_sample(node, rejects, "sensor", validate(f, opt_.id, edge), f.uav_id, from[i], world_name) &&
-          (!newest || f.tick >= newest->tick))
+          f.tick > still_here.stale_through() && (!newest || f.tick >= newest->tick))
         newest = std::move(f);
     }
     // Targets have no peers to wait for: act on the newest frame.

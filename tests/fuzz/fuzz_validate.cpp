@@ -89,7 +89,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Role r;
     require(e.role_of(c.uav_id, r), "command id in the roster");
     require(std::isfinite(c.v) && std::isfinite(c.omega), "finite command");
-    require(c.tick == -1 || in_window(c.tick, e), "command tick in the window");
+    require(c.tick == kHelloTick || c.tick == kStillHereTick || in_window(c.tick, e), "command tick in the window");
   }
 #elif defined(FUZZ_claim)
   Claim c;

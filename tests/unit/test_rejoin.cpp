@@ -1,10 +1,14 @@
-// World::rejoin (a restarted UAV process): a lost UAV is live again where it
-// hovers, or where it was removed; nothing else can rejoin.
+// World::rejoin (a restarted UAV process, or a stalled one that says it is
+// still here): a lost UAV is live again where it hovers, or where it was
+// removed; nothing else can rejoin. dds::StillHere: when a running process
+// that the world left out says so, and which of its frames are stale.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "roundup/common/params.hpp"
+#include "roundup/common/session.hpp"
 #include "roundup/world/world.hpp"
 
 namespace roundup::world {
@@ -58,6 +62,40 @@ TEST(Rejoin, RemovedUavComesBackWhereItWasRemoved) {
   EXPECT_TRUE(live(w, 3));
   EXPECT_EQ(w.body(3).position, at);
   EXPECT_EQ(count_events(w, "uav_rejoined", 3), 1);
+}
+
+using Clock = std::chrono::steady_clock;
+
+TEST(StillHere, AsksAtOnceWhenLeftOutThenEveryHalfSecondUntilLiveAgain) {
+  dds::StillHere s(4, 0.5);
+  const Clock::time_point t0{};
+  const auto at = [&](double sec) { return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sec)); };
+  EXPECT_FALSE(s.on_clock(0, {1, 2, 3, 4}, at(0)));
+  EXPECT_FALSE(s.on_clock(1, {1, 2, 3, 4}, at(0.01)));
+  EXPECT_EQ(s.stale_through(), -1);
+  EXPECT_TRUE(s.on_clock(2, {1, 2, 3}, at(0.02)));  // left out: at once
+  EXPECT_TRUE(s.asking());
+  EXPECT_EQ(s.stale_through(), 2);
+  EXPECT_FALSE(s.on_clock(3, {1, 2, 3}, at(0.3)));  // not again within 0.5 s
+  EXPECT_TRUE(s.on_clock(4, {1, 2, 3}, at(0.53)));  // 0.51 s after the first
+  EXPECT_FALSE(s.on_clock(5, {1, 2, 3}, at(0.9)));
+  EXPECT_EQ(s.stale_through(), 5);
+  EXPECT_FALSE(s.on_clock(3, {1, 2, 3}, at(1.2)));  // an older clock taken late changes nothing
+  EXPECT_EQ(s.stale_through(), 5);
+  EXPECT_FALSE(s.on_clock(6, {1, 2, 3, 4}, at(1.3)));  // taken back
+  EXPECT_FALSE(s.asking());
+  EXPECT_EQ(s.stale_through(), 5);  // frames of tick 6 on are fresh
+  EXPECT_TRUE(s.on_clock(9, {1, 2}, at(1.4)));  // lost again: asks at once again
+}
+
+TEST(StillHere, AProcessThatWasNeverLiveDoesNotAsk) {
+  // A restarted process joins a run in which its UAV is lost: its hello
+  // (not a still-here) brings it back.
+  dds::StillHere s(3);
+  EXPECT_FALSE(s.on_clock(40, {1, 2}, Clock::time_point{}));
+  EXPECT_FALSE(s.on_clock(41, {1, 2}, Clock::time_point{} + std::chrono::seconds(5)));
+  EXPECT_FALSE(s.asking());
+  EXPECT_EQ(s.stale_through(), -1);
 }
 
 }  // namespace

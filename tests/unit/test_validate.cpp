@@ -39,7 +39,9 @@ TEST(Validate, Command) {
   const Edge e = edge();
   EXPECT_EQ(validate(Command{1, 100, 5, 0.1}, e), Reject::Ok);
   EXPECT_EQ(validate(Command{101, 100, 5, 0.1}, e), Reject::Ok);  // targets command too
-  EXPECT_EQ(validate(Command{1, -1, 0, 0}, e), Reject::Ok);      // the hello
+  EXPECT_EQ(validate(Command{1, kHelloTick, 0, 0}, e), Reject::Ok);      // the hello
+  EXPECT_EQ(validate(Command{1, kStillHereTick, 0, 0}, e), Reject::Ok);  // a stalled process is back
+  EXPECT_EQ(validate(Command{1, -3, 0, 0}, e), Reject::OutOfRange);
   EXPECT_EQ(validate(Command{1, 100, kNan, 0}, e), Reject::NotFinite);
   EXPECT_EQ(validate(Command{1, 100, 0, kInf}, e), Reject::NotFinite);
   EXPECT_EQ(validate(Command{77, 100, 1, 0}, e), Reject::UnknownId);

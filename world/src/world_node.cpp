@@ -171,6 +171,18 @@ int WorldApp::run() {
   // right after. Realtime has no per-tick command to wait for: lost at once.
   constexpr double kDropGrace = 0.25;
   std::map<int, steady::time_point> dropped;  // id -> when its lease expired
+  // A UAV lost because it went silent (no command within tick_deadline, or
+  // its lease expired) may only have stalled: a loaded machine, a stopped
+  // process (roundup-launch --stop). Such a process, running again, sees
+  // the clock leave it out and says it is still here (a command with tick
+  // kStillHereTick, dds::StillHere); it is taken back from the next tick,
+  // as a restarted one is. A killed process says nothing and stays lost;
+  // one that left the domain (a clean exit) is not taken back this way.
+  std::set<int> silent_lost;
+  const auto lose = [&](int id, const std::string& reason, bool silent) {
+    world.mark_lost(id, reason);
+    if (silent) silent_lost.insert(id);
+  };
   const auto handle_peers = [&] {
     for (const auto& ev : node.take_peer_events()) {
       std::string role;
@@ -186,9 +198,10 @@ int WorldApp::run() {
         if (!std::binary_search(live.begin(), live.end(), id)) continue;
         if (ev.kind == dds::PeerEvent::Dropped && lockstep)
           dropped.emplace(id, steady::now());
+        else if (ev.kind == dds::PeerEvent::Dropped)
+          lose(id, "participant lease expired", true);
         else
-          world.mark_lost(id, ev.kind == dds::PeerEvent::Dropped ? "participant lease expired"
-                                                                 : "process left the domain");
+          lose(id, "process left the domain", false);
       }
     }
   };
@@ -260,7 +273,16 @@ int WorldApp::run() {
       samples_in += take_commands() + take_claims();
       for (const auto& c : claim_in) pending_claims.push_back(dds::from_msg(c));
       for (const auto& c : cmd_in) {
+        if (c.tick() == kStillHereTick) {
+          if (silent_lost.erase(c.uav_id()) &&
+              world.rejoin(c.uav_id(), "its process had only stalled: it said it is still here"))
+            spdlog::warn("t={:.1f} s uav {} rejoined (declared lost, its process had only stalled and said it "
+                         "is still here); live from tick {}",
+                         world.time(), c.uav_id(), world.tick() + 1);
+          continue;
+        }
         if (c.tick() == -1) {  // a hello during the run: a restarted process rejoins
+          silent_lost.erase(c.uav_id());
           if (roster_ids.count(c.uav_id()) && world.rejoin(c.uav_id(), "its process started again"))
             spdlog::info("t={:.1f} s uav {} rejoined (its process started again); live from tick {}",
                          world.time(), c.uav_id(), world.tick() + 1);
@@ -339,10 +361,12 @@ int WorldApp::run() {
           continue;
         }
         if (dropped.erase(id))
-          world.mark_lost(id, "participant lease expired");
+          lose(id, "participant lease expired", true);
         else
-          world.mark_lost(id, "no command for tick " + std::to_string(world.tick()) + " within " +
-                                  fmt::format("{:.1f}", p.runtime.tick_deadline) + " s");
+          lose(id,
+               "no command for tick " + std::to_string(world.tick()) + " within " +
+                   fmt::format("{:.1f}", p.runtime.tick_deadline) + " s",
+               true);
       }
       wait_ms.push_back(std::chrono::duration<double, std::milli>(steady::now() - t_wait).count());
     } else {

@@ -47,7 +47,13 @@ struct SensorFrame {
   std::vector<ObstacleDetection> obstacles;  ///< obstacles whose surface is within range
 };
 
-/// (v, omega) for one tick. tick = -1 is the start-up hello.
+/// Command ticks that are not ticks: the start-up hello (also a restarted
+/// process's), and a running process that the world declared lost saying
+/// it is still here (dds::StillHere).
+constexpr int64_t kHelloTick = -1;
+constexpr int64_t kStillHereTick = -2;
+
+/// (v, omega) for one tick, or one of the two signals above.
 struct Command {
   int uav_id = 0;
   int64_t tick = 0;

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -69,6 +71,38 @@ struct Joined {
 /// person (no world on the domain, id not in the roster, a peer missing).
 Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* command_w, const JoinSpec& spec,
                 const std::atomic<bool>& stop);
+
+/// A running UAV process that the world declared lost: it had only stalled
+/// (a loaded machine, SIGSTOP) past its lease or runtime.tick_deadline. It
+/// sees the clock's live ids leave it out; it then writes a "still here"
+/// command (tick kStillHereTick) at once and every `every_s` of wall time
+/// until a clock has it live again, and the world takes it back from its
+/// next tick. Its pending sensor frames are stale then (the world senses no
+/// lost UAV), hence drop_frames(). Only absence after the process has been
+/// live counts: a restarted process joins with its hello instead.
+class StillHere {
+ public:
+  using clock = std::chrono::steady_clock;
+  explicit StillHere(int self, double every_s = 0.5) : self_(self), every_s_(every_s) {}
+  /// One clock of the run (tick, sorted live ids) taken at `now`. True: write
+  /// a still-here now. Logs for a person when it starts and stops asking.
+  bool on_clock(int64_t tick, const std::vector<int>& live, clock::time_point now);
+  /// True while the world leaves this UAV out (it asks to be taken back).
+  bool asking() const { return asking_; }
+  /// The newest tick whose clock left this UAV out after it had been live
+  /// (-1: none). A frame of that tick or before is stale: written before
+  /// the world declared it lost.
+  int64_t stale_through() const { return stale_through_; }
+
+ private:
+  int self_;
+  double every_s_;
+  bool was_live_ = false;
+  bool asking_ = false;
+  int64_t newest_ = -1;
+  int64_t stale_through_ = -1;
+  clock::time_point last_sent_{};
+};
 
 /// The edge check of one sample: `content` is what validate() said about
 /// it; its writer must belong to the participant named `expected` (the

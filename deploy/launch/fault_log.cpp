@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -143,7 +144,7 @@ void FaultLog::write(const std::string& out_dir, const std::vector<Fault>& plann
             {"pid", r.pid},
             {"chaos", f.chaos}};
     new_events.push_back(ev);
-    if (f.role != "world" && f.kind != Fault::Restart) {
+    if (f.role != "world" && f.kind != Fault::Restart && f.kind != Fault::Cont) {
       // Lost: the world's event, and the first clock without the id.
       const json* lost = find_event(world_events, "uav_lost", f.id, std::max<int64_t>(r.tick - 1, 0));
       const int64_t gone = first_tick(r.tick, f.id, false);
@@ -177,7 +178,7 @@ void FaultLog::write(const std::string& out_dir, const std::vector<Fault>& plann
                                 {"after_ticks", ag - from}});
         }
       }
-    } else if (f.kind == Fault::Restart) {
+    } else if (f.kind == Fault::Restart || f.kind == Fault::Cont) {
       const int64_t back = first_tick(r.tick, f.id, true);
       const json* rj = find_event(world_events, "uav_rejoined", f.id, std::max<int64_t>(r.tick - 1, 0));
       j["rejoined_tick"] = rj ? (*rj)["tick"] : json(back >= 0 ? json(back) : json(nullptr));
@@ -216,6 +217,12 @@ void FaultLog::write(const std::string& out_dir, const std::vector<Fault>& plann
               {"max_detection_latency_s", max_detect_sim >= 0 ? json(r3(max_detect_sim)) : json(nullptr)},
               {"max_realloc_ticks", max_realloc >= 0 ? json(max_realloc) : json(nullptr)}};
   fs_sum["uavs_lost"] = summary.contains("uavs_lost") ? summary["uavs_lost"].size() : 0;
+  // Lost UAVs that came back: restarted, continued, or only slow (the world
+  // takes back a UAV whose command comes after it was declared lost).
+  std::set<int> rejoined;
+  for (const auto& e : world_events)
+    if (e.value("kind", "") == "uav_rejoined") rejoined.insert(e.value("uav_id", -1));
+  fs_sum["uavs_rejoined"] = rejoined.size();
   summary["fault_summary"] = fs_sum;
 
   events.insert(events.end(), new_events.begin(), new_events.end());

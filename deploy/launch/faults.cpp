@@ -15,6 +15,8 @@ const char* to_string(Fault::Kind k) {
     case Fault::Kill: return "kill";
     case Fault::Term: return "term";
     case Fault::Restart: return "restart";
+    case Fault::Stop: return "stop";
+    case Fault::Cont: return "cont";
   }
   return "?";
 }
@@ -78,7 +80,8 @@ Fault parse_fault(Fault::Kind kind, const std::string& spec) {
 
 std::vector<Fault> check_faults(std::vector<Fault> faults, const Params& p) {
   std::stable_sort(faults.begin(), faults.end(), [](const Fault& a, const Fault& b) { return a.at_s < b.at_s; });
-  std::map<std::string, bool> down;  // process name -> killed or terminated (not restarted since)
+  enum State { Up, Down, Stopped };
+  std::map<std::string, State> state;  // process name -> at the fault's time (Up if not listed)
   for (const Fault& f : faults) {
     const std::string what = flag(f.kind) + " " + f.role + (f.role == "world" ? "" : ":" + std::to_string(f.id)) +
                              "@" + num(f.at_s);
@@ -95,13 +98,36 @@ std::vector<Fault> check_faults(std::vector<Fault> faults, const Params& p) {
                                                       : std::string("none")));
     if (f.role == "world" && f.kind == Fault::Restart)
       throw std::invalid_argument(what + ": the world cannot be restarted (it is the run's only integrator)");
-    bool& is_down = down[process_name(f)];
-    if (f.kind == Fault::Restart && !is_down)
-      throw std::invalid_argument(what + ": " + process_name(f) +
-                                  " is not down at that time (a restart needs an earlier --kill or --term)");
-    if (f.kind != Fault::Restart && is_down)
-      throw std::invalid_argument(what + ": " + process_name(f) + " is already down at that time");
-    is_down = f.kind != Fault::Restart;
+    if (f.role == "world" && f.kind == Fault::Stop)
+      throw std::invalid_argument(what + ": the world cannot be stopped (its clock would stop with it; "
+                                         "stop an agent or a target)");
+    State& s = state[process_name(f)];
+    const std::string name = process_name(f);
+    switch (f.kind) {
+      case Fault::Restart:
+        if (s != Down)
+          throw std::invalid_argument(what + ": " + name +
+                                      " is not down at that time (a restart needs an earlier --kill or --term)");
+        s = Up;
+        break;
+      case Fault::Cont:
+        if (s != Stopped)
+          throw std::invalid_argument(what + ": " + name + " is not stopped at that time (a cont needs an "
+                                                           "earlier --stop)");
+        s = Up;
+        break;
+      case Fault::Stop:
+      case Fault::Term:
+        if (s != Up)
+          throw std::invalid_argument(what + ": " + name + " is already " + (s == Down ? "down" : "stopped") +
+                                      " at that time" + (s == Stopped ? " (--cont it first, or --kill it)" : ""));
+        s = f.kind == Fault::Stop ? Stopped : Down;
+        break;
+      case Fault::Kill:
+        if (s == Down) throw std::invalid_argument(what + ": " + name + " is already down at that time");
+        s = Down;
+        break;
+    }
   }
   return faults;
 }

@@ -1,5 +1,5 @@
 // Failure injection of roundup-launch: the faults a run is asked for
-// (--kill/--term/--restart ROLE:ID@T, --chaos N --chaos-seed S), parsed and
+// (--kill/--term/--restart/--stop/--cont ROLE:ID@T, --chaos N --chaos-seed S), parsed and
 // checked against the scenario before anything is spawned, and the plan the
 // launcher executes when the run's clock passes each time T.
 #pragma once
@@ -13,14 +13,15 @@
 namespace roundup::launch {
 
 struct Fault {
-  enum Kind { Kill, Term, Restart } kind = Kill;
+  /// Stop is SIGSTOP (a process that stalls: alive, silent), Cont its SIGCONT.
+  enum Kind { Kill, Term, Restart, Stop, Cont } kind = Kill;
   std::string role;    ///< "agent", "target" or "world"
   int id = -1;         ///< UAV id; -1 for the world
   double at_s = 0;     ///< simulated time at which it is injected
   bool chaos = false;  ///< drawn by --chaos
 };
 
-/// "kill", "term", "restart".
+/// "kill", "term", "restart", "stop", "cont".
 const char* to_string(Fault::Kind k);
 /// The process name the launcher uses: "agent 3", "target 101", "world".
 std::string process_name(const Fault& f);
@@ -31,7 +32,9 @@ Fault parse_fault(Fault::Kind kind, const std::string& spec);
 
 /// Check the faults against the scenario: ids in the roster with the role,
 /// 0 <= T < time.t_max, a restart only after a kill/term of that process and
-/// no kill/term of a process already down. Throws std::invalid_argument.
+/// no kill/term of a process already down; a stop only of a running agent or
+/// target, a cont only of a stopped one, and no term or restart while it is
+/// stopped (a kill is fine). Throws std::invalid_argument.
 /// Returns the faults sorted by time (stable: same-time faults keep their order).
 std::vector<Fault> check_faults(std::vector<Fault> faults, const Params& p);
 

@@ -39,12 +39,15 @@ int main(int argc, char** argv) {
                  "every process its client instead of multicast discovery")
       ->expected(0, 1);
   app.add_option("--bin-dir", opt.bin_dir, "folder of roundup-world/-agent/-target (default: next to this)");
-  std::vector<std::string> kills, terms, restarts;
+  std::vector<std::string> kills, terms, restarts, stops, conts;
   app.add_option("--kill", kills, "SIGKILL a process at simulated time T: ROLE:ID@T, ROLE agent|target|world "
                                   "(world@T), repeatable");
   app.add_option("--term", terms, "SIGTERM a process at simulated time T: ROLE:ID@T, repeatable");
   app.add_option("--restart", restarts, "start a killed/terminated process again at simulated time T: "
                                         "ROLE:ID@T, repeatable");
+  app.add_option("--stop", stops, "SIGSTOP an agent or target at simulated time T (it stalls: alive but "
+                                  "silent): ROLE:ID@T, repeatable");
+  app.add_option("--cont", conts, "SIGCONT a stopped process at simulated time T: ROLE:ID@T, repeatable");
   app.add_option("--chaos", opt.chaos, "N random mission-agent kills during the run (see --chaos-window)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--chaos-seed", opt.chaos_seed, "seed of --chaos (the same seed gives the same kills)");
@@ -73,6 +76,8 @@ int main(int argc, char** argv) {
     for (const auto& k : kills) opt.faults.push_back(roundup::launch::parse_fault(Fault::Kill, k));
     for (const auto& k : terms) opt.faults.push_back(roundup::launch::parse_fault(Fault::Term, k));
     for (const auto& k : restarts) opt.faults.push_back(roundup::launch::parse_fault(Fault::Restart, k));
+    for (const auto& k : stops) opt.faults.push_back(roundup::launch::parse_fault(Fault::Stop, k));
+    for (const auto& k : conts) opt.faults.push_back(roundup::launch::parse_fault(Fault::Cont, k));
   } catch (const std::invalid_argument& e) {
     std::cerr << "roundup-launch: error: " << e.what() << "\n";
     return roundup::launch::kLaunchBadInput;

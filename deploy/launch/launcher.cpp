@@ -51,6 +51,7 @@ struct Child {
   bool stopped_by_us = false;
   bool injected = false;  // killed or terminated by an injected fault: not a crash
   bool replaced = false;  // a later --restart runs in its place
+  bool stopped = false;   // SIGSTOPped by --stop, not continued since
   int exit_code = -1; // when it exited normally
   int signal = 0;     // when it was killed by a signal
   double cpu_s = 0;
@@ -171,6 +172,8 @@ void stop_all(std::vector<Child>& children, double grace_s) {
   for (auto& c : children)
     if (c.running) {
       kill(c.pid, SIGTERM);
+      if (c.stopped) kill(c.pid, SIGCONT);  // --stop without --cont: it acts on SIGTERM once continued
+      c.stopped = false;
       c.stopped_by_us = true;
     }
   const auto until = steady::now() + std::chrono::duration<double>(grace_s);
@@ -476,6 +479,11 @@ int launch(const LaunchOptions& opt) {
         rec.pid = n.pid;
         children.push_back(n);
       }
+    } else if (c && c->running && (f.kind == Fault::Stop || f.kind == Fault::Cont)) {
+      // Not `injected`: a stopped process that is continued ends as any other.
+      kill(c->pid, f.kind == Fault::Stop ? SIGSTOP : SIGCONT);
+      c->stopped = f.kind == Fault::Stop;
+      rec.pid = c->pid;
     } else if (c && c->running) {
       kill(c->pid, f.kind == Fault::Kill ? SIGKILL : SIGTERM);
       c->injected = true;
@@ -672,7 +680,10 @@ int launch(const LaunchOptions& opt) {
     if (summary.contains("fault_summary")) {
       const auto& fsum = summary["fault_summary"];
       std::cout << "\n  faults: " << fsum.value("injected", 0) << " injected, UAVs lost "
-                << fsum.value("uavs_lost", 0) << ", max detection " << fsum["max_detection_wall_s"].dump()
+                << fsum.value("uavs_lost", 0);
+      if (const int back = fsum.value("uavs_rejoined", 0); back > 0)
+        std::cout << " (" << back << " of them rejoined)";
+      std::cout << ", max detection " << fsum["max_detection_wall_s"].dump()
                 << " s wall / " << fsum["max_detection_latency_s"].dump() << " s sim, re-agreed within "
                 << fsum["max_realloc_ticks"].dump() << " ticks";
       const int planned = fsum.value("planned", 0), injected = fsum.value("injected", 0);

@@ -149,12 +149,15 @@ def kills(ids, t=10):
 
 def case_kill_spare():
     """12 vs 3 (spare pursuers): 1, 2 and 3 mission agents killed at T = 10 s; the mission still succeeds.
-    The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them."""
+    The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them.
+    A survivor may be declared lost too when it was slow (a loaded machine: CI once saw two of them miss
+    a 0.4 s deadline); it must then have been taken back (dds::StillHere), and the mission still succeeds."""
     (d,) = pick_domains(ARGS.index)
     # Simultaneous kills run over UDP: on shared memory, Fast DDS 2.9.1 can stall every process's DDS
     # traffic for 1.5-3 s after a kill -9 (docs/design-notes.md "Failures and recovery"), which the
     # world rides out but which breaks the detection bound.
-    for ids, extra in (([3], []), ([3, 7], UDP), ([3, 7, 11], ["--set", "runtime.tick_deadline=0.4", *UDP])):
+    short = ["--set", "runtime.tick_deadline=0.4", "--set", "runtime.peer_wait=0.2"]
+    for ids, extra in (([3], []), ([3, 7], UDP), ([3, 7, 11], [*short, *UDP])):
         # Seed 2: with main's controller of 2026-12-14, seed 1 with one agent lost at 10 s times out
         # (1 of 3 targets; recovery itself is fine), seed 2 succeeds with 1, 2 and 3 lost.
         run = run_case(f"kill-spare-{len(ids)}", "dispersed-free.yaml", d,
@@ -165,10 +168,67 @@ def case_kill_spare():
             f = check_lost(run, s, i)
             if "runtime.tick_deadline=0.4" in extra and "no command for tick" not in f.get("lost_reason", ""):
                 run.fail(f"expected the tick deadline to declare uav {i} lost, got reason {f.get('lost_reason')!r}")
-        if s.get("fault_summary", {}).get("uavs_lost") != len(ids):
-            run.fail(f"expected fault_summary uavs_lost {len(ids)}, got {s.get('fault_summary')}")
+        slow = sorted(set(s.get("uavs_lost", [])) - set(ids))
+        back = {e["uav_id"] for e in events(run) if e["kind"] == "uav_rejoined" and "still here" in e.get("reason", "")}
+        if set(slow) - back:
+            run.fail(f"expected every survivor declared lost (slow: {slow}) to have been taken back, rejoined: "
+                     f"{sorted(back)}")
+        if slow:
+            log(f"[{run.name}] survivors declared lost and taken back (they were slow): {slow}")
+        if s.get("fault_summary", {}).get("uavs_lost") != len(ids) + len(slow):
+            run.fail(f"expected fault_summary uavs_lost {len(ids) + len(slow)}, got {s.get('fault_summary')}")
         log(f"[{run.name}] lost {ids}: detection {[fault(run, s, 'kill', i)['detection_wall_s'] for i in ids]} s "
             f"wall, re-agreed after {[fault(run, s, 'kill', i)['realloc_ticks'] for i in ids]} ticks")
+
+
+def case_stall():
+    """A mission agent and a target stall (--stop: SIGSTOP) and run again (--cont: SIGCONT), each for less
+    than its participant lease (1.5 s), as a process on a loaded machine does. The tick deadline (0.3 s)
+    declares each lost; once it runs again it sees the clock leave it out, says it is still here, and is
+    taken back: live again, allocated, and the mission succeeds. (A stall longer than the lease: see
+    docs/design-notes.md "Failures and recovery".)"""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("stall", "dispersed-free.yaml", d,
+                   ["--seed", "2", "--set", "uav.count=12", "--set", "runtime.tick_deadline=0.3",
+                    "--set", "runtime.peer_wait=0.1", "--stop", "target:102@3", "--cont", "target:102@3.2",
+                    "--stop", "agent:4@4", "--cont", "agent:4@4.2"])
+    s = run.summary()
+    run.check_mission_ok(s)
+    ev = events(run)
+    for uid, role, logname in ((4, "agent", "agent-4.log"), (102, "target", "target-102.log")):
+        f = check_lost(run, s, uid, role=role, kind="stop")
+        if "no command for tick" not in f.get("lost_reason", ""):
+            run.fail(f"expected the tick deadline to declare uav {uid} lost, got {f.get('lost_reason')!r}")
+        c = fault(run, s, "cont", uid)
+        if c.get("rejoined_tick") is None or c.get("allocated_tick") is None:
+            run.fail(f"expected uav {uid} to rejoin and the claims to agree with it, fault record {c}")
+        rj = [e for e in ev if e["kind"] == "uav_rejoined" and e["uav_id"] == uid]
+        if len(rj) != 1 or "still here" not in rj[0].get("reason", ""):
+            run.fail(f"expected one uav_rejoined event of uav {uid} saying it is still here, got {rj}")
+        text = lt.read(os.path.join(run.out, "logs", logname))
+        for needle in ("saying it is still here", "the world took this UAV back"):
+            if needle not in text:
+                run.fail(f"expected {logname} to say '{needle}'")
+        log(f"[{run.name}] uav {uid}: stopped at tick {f['injected_tick']}, lost at {f['lost_tick']}, continued "
+            f"at {c['injected_tick']}, rejoined at {c['rejoined_tick']} ({c.get('rejoin_wall_s')} s wall), "
+            f"claims agreed at {c['allocated_tick']}")
+    # Ground truth: once taken back, uav 4 claims a target again.
+    r = fault(run, s, "cont", 4)
+    assigned = {int(row[8]) for row in run.read_csv() if row[2] == "4" and int(row[0]) > r["allocated_tick"]}
+    if not assigned or assigned == {-1}:
+        run.fail(f"expected uav 4 to claim a target after tick {r['allocated_tick']}, got {assigned}")
+    # On a loaded machine another process may miss the short deadline too: it must have been taken back.
+    slow = sorted(set(s.get("uavs_lost", [])) - {4, 102})
+    back = {e["uav_id"] for e in ev if e["kind"] == "uav_rejoined" and "still here" in e.get("reason", "")}
+    if set(slow) - back:
+        run.fail(f"expected every other UAV declared lost (slow: {slow}) to have been taken back, rejoined: "
+                 f"{sorted(back)}")
+    n = 2 + len(slow)
+    fs = s.get("fault_summary", {})
+    if fs.get("uavs_lost") != n or fs.get("uavs_rejoined") != n:
+        run.fail(f"expected fault_summary uavs_lost {n} and uavs_rejoined {n}, got {fs}")
+    if f"UAVs lost {n} ({n} of them rejoined)" not in run.stdout():
+        run.fail(f"expected the launcher's summary to say 'UAVs lost {n} ({n} of them rejoined)'")
 
 
 def case_kill_land():
@@ -464,6 +524,10 @@ def case_bad_input():
         ("kill-id", smoke, ["--kill", "agent:7@3"], ["--kill agent:7@3", "mission UAVs 1..3"]),
         ("kill-time", smoke, ["--kill", "target:101@75"], ["--kill target:101@75", "time.t_max = 60"]),
         ("restart-alive", smoke, ["--restart", "agent:1@5"], ["--restart agent:1@5", "not down"]),
+        ("cont-running", smoke, ["--cont", "agent:1@5"], ["--cont agent:1@5", "not stopped"]),
+        ("stop-world", smoke, ["--stop", "world@5"], ["--stop world@5", "world cannot be stopped"]),
+        ("deadline", smoke, ["--set", "runtime.tick_deadline=0.3"],
+         ["runtime.peer_wait = 0.5", "must be < runtime.tick_deadline (0.3)"]),
         ("chaos-n", smoke, ["--chaos", "4"], ["--chaos 4", "uav.count = 3"]),
         ("chaos-window", smoke, ["--chaos", "1", "--chaos-window", "9:x"], ["--chaos-window '9:x'", "FROM:TO"]),
     ]
@@ -486,6 +550,7 @@ CASES = {
     "bad_samples": case_bad_samples,
     "kill_spare": case_kill_spare,
     "kill_land": case_kill_land,
+    "stall": case_stall,
     "term_restart": case_term_restart,
     "kill_target": case_kill_target,
     "kill_world": case_kill_world,

@@ -1,5 +1,5 @@
 # Failure-injection tests (label `system`, `faults`): tests/system/fault_test.py
-# runs roundup-launch with --kill/--term/--restart/--chaos and checks the
+# runs roundup-launch with --kill/--term/--restart/--stop/--cont/--chaos and checks the
 # outcome, the detection bound, the fault report, and that no process and no
 # shared-memory file is left. Indices continue system.cmake's, so that the
 # DDS domains differ. Each case takes 5-25 s (lockstep runs are fast).
@@ -21,6 +21,7 @@ endfunction()
 
 roundup_fault_test(kill_spare 180)     # 12 vs 3: 1, 2, 3 agents killed at 10 s; tick-deadline path (0.4 s)
 roundup_fault_test(kill_land 180)      # 9 vs 3 on_capture land: 1, 2, 3 agents killed at 6 s
+roundup_fault_test(stall 120)          # --stop/--cont of an agent and a target: lost, still here, taken back
 roundup_fault_test(term_restart 180)   # SIGTERM of an agent; kill + restart, the agent rejoins
 roundup_fault_test(kill_target 120)    # a target process killed: lost, removed, nobody assigned to it
 roundup_fault_test(kill_world 120)     # the world killed: the others exit 4, nothing hangs

@@ -195,10 +195,7 @@ int AgentApp::run() {
       first_clock = false;
       if (!c.finished()) {
         log_live_changes(c.tick(), live);
-        if (still_here.on_clock(c.tick(), live, steady::now())) {
-          msg::Command sh = dds::to_msg(Command{opt_.id, kStillHereTick, 0.0, 0.0});
-          command_w->write(&sh);
-        }
+        still_here.on_clock(c.tick(), live, command_w);
       }
       edge.tick = std::max(edge.tick, c.tick());
       clocks[c.tick()] = std::move(live);

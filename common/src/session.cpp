@@ -134,6 +134,12 @@ bool StillHere::on_clock(int64_t tick, const std::vector<int>& live, clock::time
   return true;
 }
 
+void StillHere::on_clock(int64_t tick, const std::vector<int>& live, fdds::DataWriter* command_w) {
+  if (!on_clock(tick, live, clock::now())) return;
+  msg::Command still_here = to_msg(Command{self_, kStillHereTick, 0.0, 0.0});
+  command_w->write(&still_here);
+}
+
 std::string uav_participant(int uav_id) {
   return participant_name(is_target_id(uav_id) ? "target" : "agent", uav_id);
 }

@@ -71,10 +71,7 @@ int TargetApp::run() {
         continue;
       edge.tick = std::max(edge.tick, c.tick());
       finished = finished || c.finished();
-      if (!c.finished() && still_here.on_clock(c.tick(), live, steady::now())) {
-        msg::Command sh = dds::to_msg(Command{opt_.id, kStillHereTick, 0.0, 0.0});
-        command_w->write(&sh);
-      }
+      if (!c.finished()) still_here.on_clock(c.tick(), live, command_w);
     }
     if (finished) {
       spdlog::info("the world ended the run");

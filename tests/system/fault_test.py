@@ -147,6 +147,19 @@ def kills(ids, t=10):
     return out
 
 
+def check_slow_taken_back(run, s, faulted):
+    """UAVs declared lost besides `faulted` (a survivor that missed a short tick deadline on a loaded
+    machine) must all have been taken back (dds::StillHere). Returns them."""
+    slow = sorted(set(s.get("uavs_lost", [])) - set(faulted))
+    back = {e["uav_id"] for e in events(run) if e["kind"] == "uav_rejoined" and "still here" in e.get("reason", "")}
+    if set(slow) - back:
+        run.fail(f"expected every other UAV declared lost (slow: {slow}) to have been taken back, rejoined: "
+                 f"{sorted(back)}")
+    if slow:
+        log(f"[{run.name}] UAVs declared lost and taken back (they were only slow): {slow}")
+    return slow
+
+
 def case_kill_spare():
     """12 vs 3 (spare pursuers): 1, 2 and 3 mission agents killed at T = 10 s; the mission still succeeds.
     The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them.
@@ -168,13 +181,7 @@ def case_kill_spare():
             f = check_lost(run, s, i)
             if "runtime.tick_deadline=0.4" in extra and "no command for tick" not in f.get("lost_reason", ""):
                 run.fail(f"expected the tick deadline to declare uav {i} lost, got reason {f.get('lost_reason')!r}")
-        slow = sorted(set(s.get("uavs_lost", [])) - set(ids))
-        back = {e["uav_id"] for e in events(run) if e["kind"] == "uav_rejoined" and "still here" in e.get("reason", "")}
-        if set(slow) - back:
-            run.fail(f"expected every survivor declared lost (slow: {slow}) to have been taken back, rejoined: "
-                     f"{sorted(back)}")
-        if slow:
-            log(f"[{run.name}] survivors declared lost and taken back (they were slow): {slow}")
+        slow = check_slow_taken_back(run, s, ids)
         if s.get("fault_summary", {}).get("uavs_lost") != len(ids) + len(slow):
             run.fail(f"expected fault_summary uavs_lost {len(ids) + len(slow)}, got {s.get('fault_summary')}")
         log(f"[{run.name}] lost {ids}: detection {[fault(run, s, 'kill', i)['detection_wall_s'] for i in ids]} s "
@@ -217,13 +224,8 @@ def case_stall():
     assigned = {int(row[8]) for row in run.read_csv() if row[2] == "4" and int(row[0]) > r["allocated_tick"]}
     if not assigned or assigned == {-1}:
         run.fail(f"expected uav 4 to claim a target after tick {r['allocated_tick']}, got {assigned}")
-    # On a loaded machine another process may miss the short deadline too: it must have been taken back.
-    slow = sorted(set(s.get("uavs_lost", [])) - {4, 102})
-    back = {e["uav_id"] for e in ev if e["kind"] == "uav_rejoined" and "still here" in e.get("reason", "")}
-    if set(slow) - back:
-        run.fail(f"expected every other UAV declared lost (slow: {slow}) to have been taken back, rejoined: "
-                 f"{sorted(back)}")
-    n = 2 + len(slow)
+    # On a loaded machine another process may miss the short deadline too.
+    n = 2 + len(check_slow_taken_back(run, s, [4, 102]))
     fs = s.get("fault_summary", {})
     if fs.get("uavs_lost") != n or fs.get("uavs_rejoined") != n:
         run.fail(f"expected fault_summary uavs_lost {n} and uavs_rejoined {n}, got {fs}")

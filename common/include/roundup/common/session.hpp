@@ -87,6 +87,8 @@ class StillHere {
   /// One clock of the run (tick, sorted live ids) taken at `now`. True: write
   /// a still-here now. Logs for a person when it starts and stops asking.
   bool on_clock(int64_t tick, const std::vector<int>& live, clock::time_point now);
+  /// on_clock(), and the still-here written on `command_w` when it is due.
+  void on_clock(int64_t tick, const std::vector<int>& live, fdds::DataWriter* command_w);
   /// True while the world leaves this UAV out (it asks to be taken back).
   bool asking() const { return asking_; }
   /// The newest tick whose clock left this UAV out after it had been live

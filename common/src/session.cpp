@@ -96,7 +96,7 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
   spdlog::info("scenario '{}' (seed {}, {} clock, method {}); every peer discovered in {:.3f} s", p.name,
                p.seed, to_string(p.clock), to_string(p.method),
                std::chrono::duration<double>(steady::now() - t_start).count());
-  msg::Command hello = to_msg(Command{spec.uav_id, -1, 0.0, 0.0});
+  msg::Command hello = to_msg(Command{spec.uav_id, kHelloTick, 0.0, 0.0});
   command_w->write(&hello);
   // The world keeps a set of hellos and ignores tick -1 once running, so a
   // repeated hello is harmless (JoinSpec::started says why it is needed).

@@ -120,7 +120,7 @@ int WorldApp::run() {
   const auto all_ready = [&] {
     take_commands();
     for (const auto& c : cmd_in)
-      if (c.tick() == -1 && roster_ids.count(c.uav_id())) hello.insert(c.uav_id());
+      if (c.tick() == kHelloTick && roster_ids.count(c.uav_id())) hello.insert(c.uav_id());
     bool sensors = true;
     for (const auto& e : info.roster) sensors = sensors && dds::matched(node.writer(TopicKind::Sensor, e.uav_id)) >= 1;
     return static_cast<int>(hello.size()) == n_uavs && sensors &&
@@ -281,7 +281,7 @@ int WorldApp::run() {
                          world.time(), c.uav_id(), world.tick() + 1);
           continue;
         }
-        if (c.tick() == -1) {  // a hello during the run: a restarted process rejoins
+        if (c.tick() == kHelloTick) {  // a hello during the run: a restarted process rejoins
           silent_lost.erase(c.uav_id());
           if (roster_ids.count(c.uav_id()) && world.rejoin(c.uav_id(), "its process started again"))
             spdlog::info("t={:.1f} s uav {} rejoined (its process started again); live from tick {}",

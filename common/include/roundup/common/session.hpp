@@ -78,7 +78,7 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
 /// command (tick kStillHereTick) at once and every `every_s` of wall time
 /// until a clock has it live again, and the world takes it back from its
 /// next tick. Its pending sensor frames are stale then (the world senses no
-/// lost UAV), hence drop_frames(). Only absence after the process has been
+/// lost UAV), hence stale_through(). Only absence after the process has been
 /// live counts: a restarted process joins with its hello instead.
 class StillHere {
  public:

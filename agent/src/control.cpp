@@ -472,21 +472,26 @@ double hover_clearance(const ControlInput& in, const ControlParams& cp, const Ua
 // with neither circle free can never move again (it cannot turn in place);
 // the filter does not let a command lead into such a pose. Walls are
 // virtual (the world keeps UAVs inside), so they do not count.
-bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavParams& up, double floor) {
-  if (up.r_min <= 0) return true;
+// The best of the two circles' clearances: the smallest surface gap, m,
+// between the circle swept by the UAV and any static obstacle, for the
+// better side. +inf without static obstacles or with r_min = 0.
+double turn_clearance(const ControlInput& in, const Vec2& p, double th, const UavParams& up) {
+  if (up.r_min <= 0) return INFINITY;
+  double best = -INFINITY;
   for (double side : {1.0, -1.0}) {
     const Vec2 centre = p + side * up.r_min * Vec2(-std::sin(th), std::cos(th));
-    bool free = true;
+    double worst = INFINITY;
     for (const auto& o : in.obstacles) {
       if (o.velocity.squaredNorm() > 0) continue;  // dynamic ones move on; the roll-out handles them
-      if ((centre - o.position).norm() - up.r_min - o.radius - up.radius < floor) {
-        free = false;
-        break;
-      }
+      worst = std::min(worst, (centre - o.position).norm() - up.r_min - o.radius - up.radius);
     }
-    if (free) return true;
+    best = std::max(best, worst);
   }
-  return false;
+  return best;
+}
+
+bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavParams& up, double floor) {
+  return turn_clearance(in, p, th, up) >= floor;
 }
 
 // One-step reciprocal rule (ours; the paper has no such rule). The world
@@ -519,6 +524,8 @@ bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavP
 constexpr double kDeadlockFloor = 0.9;  // of the safety margin, see safety_filter
 constexpr double kEscapeBelow = 0.75;   // of the safety margin, see safety_filter
 constexpr double kHeadingGuard = 2.0;   // sigmas of theta_dis, see step_slack
+constexpr double kPinPenalty = 1.0;     // m of roll-out clearance, see safety_filter
+constexpr double kPinSlack = 0.05;      // m, see safety_filter
 
 double step_slack(const ControlInput& in, double v, const ControlParams& cp, const UavParams& up,
                   const ArenaParams& arena, double floor = -1.0, double static_floor = -1.0) {
@@ -607,7 +614,22 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // the nominal one included; the roll-out margin ranks the others.
   constexpr double kSlackTol = -1e-9;
   const double turn_floor = 0.25 * cp.safety_margin;
-  const bool turnable_now = can_turn_round(in, in.position, in.heading, up, turn_floor);
+  const double turn_clear_now = turn_clearance(in, in.position, in.heading, up);
+  const bool turnable_now = turn_clear_now >= turn_floor;
+  // The pin test of the loop below: a step pins the UAV when, after it, the
+  // better turning circle keeps less than pin_floor from the static
+  // obstacles. pin_floor is a quarter of the margin, except for a UAV that
+  // cannot turn round now but glides: its better circle keeps (to within
+  // kPinSlack) its current gap to the nearest static obstacle, as when it
+  // flies along the obstacle's tangent 0.4 m away. It may go on as long as
+  // it does not lose more than kPinSlack of that circle's clearance. A UAV
+  // nose-in, whose circles cut deeper than its gap, gets the strict floor.
+  double static_gap_now = INFINITY;
+  for (const auto& o : in.obstacles)
+    if (o.velocity.squaredNorm() <= 0)
+      static_gap_now = std::min(static_gap_now, (in.position - o.position).norm() - o.radius - up.radius);
+  const bool glides = turn_clear_now >= static_gap_now - kPinSlack;
+  const double pin_floor = turnable_now || !glides ? turn_floor : turn_clear_now - kPinSlack;
   // Hovering (v = 0) stays put whatever omega is, so its clearance is
   // computed once per call (it is asked for up to 11 times).
   double hover_clear = NAN;
@@ -621,7 +643,8 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     // rated by the best of its continuations (below), which do not carry
     // this penalty, so for those it only holds for the constant turn; making
     // it hold for the continuations too was no gain (design notes, "Open
-    // problems", 2026-12-15), and the code is left as measured.
+    // problems", 2026-12-15), and the code is left as measured. The pin
+    // penalty of the loop below holds for every continuation and tier.
     if (turnable_now && v > 0.0) {
       const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
       if (!can_turn_round(in, p1, in.heading + w * in.step_dt, up, turn_floor)) c = std::min(c, turn_floor - 1e-3);
@@ -704,6 +727,20 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
         for (std::size_t i = 1; i < 3; ++i) clear = std::max(clear, r[i]);
       } else {
         clear = clearance(v, w);
+      }
+      // A step that pins (ours; pin_floor above) costs kPinPenalty of
+      // clearance in every tier, whichever continuation rates the command,
+      // and whether or not the UAV can turn round now (the cap in
+      // `clearance` holds only for the constant turn of a UAV that can).
+      // 13 scenarios x seeds 1-400 and 1001-1400: runs with a collision
+      // 17 -> 10 (7 gone, none new), successes 10342 -> 10334. Before it, most
+      // collisions were pursuers pinned 0.04-0.52 m from a static obstacle, nose in, with
+      // no path out, until a moving obstacle came; they stepped there in one
+      // command taken while fleeing a neighbour or a moving obstacle.
+      // docs/design-notes.md, "Pinned at a static obstacle".
+      if (v > 0.0) {
+        const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+        if (turn_clearance(in, p1, in.heading + w * in.step_dt, up) < pin_floor) clear -= kPinPenalty;
       }
       // Closest to what the law wanted: the velocity after a quarter of the
       // horizon against the desired one.

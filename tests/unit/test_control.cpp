@@ -857,6 +857,44 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
   EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
 }
 
+// Most collisions left (2026-12-18) were pursuers pinned a few tenths of a
+// metre from a static obstacle, nose in, where neither turning circle is
+// free, until a moving obstacle came: they had stepped there while fleeing
+// something else. A step after which the better turning circle keeps less
+// than a quarter of the margin from the static obstacles costs kPinPenalty
+// (1 m) of roll-out clearance. Here, 1 m from a static obstacle 60 deg left
+// of the nose with a moving obstacle coming from behind, the filter takes
+// 5 m/s on a right turn without the penalty, a step after which neither
+// circle keeps that floor; with it, a command that can still turn round.
+TEST(SafetyFilter, AStepIntoAPoseThatCannotTurnRoundRanksLower) {
+  const ControlParams cp;
+  const UavParams up;
+  const ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.heading = 0.0;
+  in.step_dt = 0.1;
+  const double gap = 1.0, bearing = 60.0 * kPi / 180.0;
+  const ObstacleView ahead{in.position + (up.radius + gap + 10.0) * Vec2(std::cos(bearing), std::sin(bearing)),
+                           Vec2(0, 0), 10.0};
+  in.obstacles = {ahead, ObstacleView{Vec2(100 - up.radius - 4.0 - 5.0, 97), Vec2(2, 0), 5.0}};
+  const double floor = 0.25 * cp.safety_margin;
+  const auto turnable = [&](const Vec2& p, double th) {
+    for (double side : {1.0, -1.0}) {
+      const Vec2 c = p + side * up.r_min * Vec2(-std::sin(th), std::cos(th));
+      if ((c - ahead.position).norm() - up.r_min - ahead.radius - up.radius >= floor) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(turnable(in.position, in.heading));
+  const Vec2 desired(0, 10);
+  const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
+  const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
+  EXPECT_GT(c.v, 0.0);
+  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  EXPECT_TRUE(turnable(next, in.heading + c.omega * in.step_dt)) << "took v " << c.v << " omega " << c.omega;
+}
+
 TEST(SafetyFilter, StepRuleHoldsForTheWorldsHeadingPerturbation) {
   // 0.4 m from a static obstacle (below the escape rule's floor, a quarter
   // of the margin), flying along its tangent: the nominal step keeps the gap,

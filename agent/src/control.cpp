@@ -733,10 +733,11 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       // and whether or not the UAV can turn round now (the cap in
       // `clearance` holds only for the constant turn of a UAV that can).
       // 13 scenarios x seeds 1-400 and 1001-1400: runs with a collision
-      // 17 -> 10 (7 gone, none new), successes 10342 -> 10334. Before it, most
-      // collisions were pursuers pinned 0.04-0.52 m from a static obstacle, nose in, with
-      // no path out, until a moving obstacle came; they stepped there in one
-      // command taken while fleeing a neighbour or a moving obstacle.
+      // 17 -> 10 (7 gone, none new), successes 10342 -> 10334. Before it,
+      // most collisions were pursuers pinned 0.04-0.52 m from a static
+      // obstacle, nose in, with no path out, until a moving obstacle came;
+      // they stepped there in one command taken while fleeing a neighbour
+      // or a moving obstacle.
       // docs/design-notes.md, "Pinned at a static obstacle".
       if (v > 0.0) {
         const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));

@@ -152,7 +152,11 @@ def main():
       "can lose the race; the safety layer's escape rule, which frees pursuers stuck next to a static "
       "obstacle, can also misjudge a noisy sensed gap (docs/design-notes.md, \"Open problems\"). The "
       "hover, obstacle-uncertainty and escape rules and the 2.25 s horizon took them from 41 runs in 1200 "
-      "to a few; on 4800 paired runs about 3 in 1000.")
+      "to a few. On 13 scenarios x 800 seeds (10400 runs) 10 have one: in 7 a pursuer hovered a few "
+      "tenths of a metre from a static obstacle, 6 of them with neither turning circle free, until a "
+      "moving obstacle came (the pin penalty took such runs from 13 to 7); 3 are on maps without static "
+      "obstacles, two of them a pass of a moving obstacle taken because hovering was rated worse under "
+      "the growing doubt about the obstacle's course.")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

@@ -466,15 +466,13 @@ double hover_clearance(const ControlInput& in, const ControlParams& cp, const Ua
   return worst;
 }
 
-// Whether a unicycle at (p, th) can still turn round: one of its two full
-// turning circles (radius r_min, left or right) keeps `floor` metres from
-// every static obstacle. A UAV that stops nose-first in front of an obstacle
-// with neither circle free can never move again (it cannot turn in place);
-// the filter does not let a command lead into such a pose. Walls are
-// virtual (the world keeps UAVs inside), so they do not count.
-// The best of the two circles' clearances: the smallest surface gap, m,
-// between the circle swept by the UAV and any static obstacle, for the
-// better side. +inf without static obstacles or with r_min = 0.
+// Whether a unicycle at (p, th) can still turn round: how far the better of
+// its two full turning circles (radius r_min, left or right) keeps from
+// every static obstacle (the smallest surface gap, m; +inf without static
+// obstacles or with r_min = 0). A UAV that stops nose-first in front of an
+// obstacle with neither circle free can never move again (it cannot turn in
+// place); the filter does not let a command lead into such a pose. Walls
+// are virtual (the world keeps UAVs inside), so they do not count.
 double turn_clearance(const ControlInput& in, const Vec2& p, double th, const UavParams& up) {
   if (up.r_min <= 0) return INFINITY;
   double best = -INFINITY;
@@ -488,10 +486,6 @@ double turn_clearance(const ControlInput& in, const Vec2& p, double th, const Ua
     best = std::max(best, worst);
   }
   return best;
-}
-
-bool can_turn_round(const ControlInput& in, const Vec2& p, double th, const UavParams& up, double floor) {
-  return turn_clearance(in, p, th, up) >= floor;
 }
 
 // One-step reciprocal rule (ours; the paper has no such rule). The world
@@ -624,12 +618,19 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // flies along the obstacle's tangent 0.4 m away. It may go on as long as
   // it does not lose more than kPinSlack of that circle's clearance. A UAV
   // nose-in, whose circles cut deeper than its gap, gets the strict floor.
-  double static_gap_now = INFINITY;
-  for (const auto& o : in.obstacles)
-    if (o.velocity.squaredNorm() <= 0)
-      static_gap_now = std::min(static_gap_now, (in.position - o.position).norm() - o.radius - up.radius);
-  const bool glides = turn_clear_now >= static_gap_now - kPinSlack;
-  const double pin_floor = turnable_now || !glides ? turn_floor : turn_clear_now - kPinSlack;
+  double pin_floor = turn_floor;
+  if (!turnable_now) {
+    double static_gap_now = INFINITY;
+    for (const auto& o : in.obstacles)
+      if (o.velocity.squaredNorm() <= 0)
+        static_gap_now = std::min(static_gap_now, (in.position - o.position).norm() - o.radius - up.radius);
+    if (turn_clear_now >= static_gap_now - kPinSlack) pin_floor = turn_clear_now - kPinSlack;  // glides
+  }
+  // The better circle's clearance after one step of (v, w).
+  const auto turn_clearance_after = [&](double v, double w) {
+    const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+    return turn_clearance(in, p1, in.heading + w * in.step_dt, up);
+  };
   // Hovering (v = 0) stays put whatever omega is, so its clearance is
   // computed once per call (it is asked for up to 11 times).
   double hover_clear = NAN;
@@ -645,10 +646,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
     // it hold for the continuations too was no gain (design notes, "Open
     // problems", 2026-12-15), and the code is left as measured. The pin
     // penalty of the loop below holds for every continuation and tier.
-    if (turnable_now && v > 0.0) {
-      const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
-      if (!can_turn_round(in, p1, in.heading + w * in.step_dt, up, turn_floor)) c = std::min(c, turn_floor - 1e-3);
-    }
+    if (turnable_now && v > 0.0 && turn_clearance_after(v, w) < turn_floor) c = std::min(c, turn_floor - 1e-3);
     if (v <= 0.0) hover_clear = c;
     return c;
   };
@@ -739,10 +737,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       // they stepped there in one command taken while fleeing a neighbour
       // or a moving obstacle.
       // docs/design-notes.md, "Pinned at a static obstacle".
-      if (v > 0.0) {
-        const Vec2 p1 = in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
-        if (turn_clearance(in, p1, in.heading + w * in.step_dt, up) < pin_floor) clear -= kPinPenalty;
-      }
+      if (v > 0.0 && turn_clearance_after(v, w) < pin_floor) clear -= kPinPenalty;
       // Closest to what the law wanted: the velocity after a quarter of the
       // horizon against the desired one.
       const double th = in.heading + w * cp.safety_horizon * 0.25;

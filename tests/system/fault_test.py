@@ -195,10 +195,13 @@ def case_stall():
     taken back: live again, allocated, and the mission succeeds. (A stall longer than the lease: see
     docs/design-notes.md "Failures and recovery".)"""
     (d,) = pick_domains(ARGS.index)
+    # Over UDP, as kill_spare's simultaneous kills: on shared memory, one CI dry run in four (2026-12-17)
+    # had every UAV silent for 0.9 s at target 102's SIGSTOP (docs/design-notes.md "Stalled, then
+    # running again"), so that the world declared all of them lost.
     run = run_case("stall", "dispersed-free.yaml", d,
                    ["--seed", "2", "--set", "uav.count=12", "--set", "runtime.tick_deadline=0.3",
                     "--set", "runtime.peer_wait=0.1", "--stop", "target:102@3", "--cont", "target:102@3.2",
-                    "--stop", "agent:4@4", "--cont", "agent:4@4.2"])
+                    "--stop", "agent:4@4", "--cont", "agent:4@4.2", *UDP])
     s = run.summary()
     run.check_mission_ok(s)
     ev = events(run)

@@ -174,8 +174,10 @@ int AgentApp::run() {
     peers_wake = on;
   };
   wake_on_peers(false);
+  dds::StallWatch stall(node.options().lease_s);
 
   while (!stop_.load()) {
+    if (stall.past_lease(steady::now()) && !finished) return kRunAgain;
     clock_in.clear();
     sensor_in.clear();
     perception_in.clear();

@@ -269,11 +269,13 @@ namespace {
 // world at 31.7 MB, over the 30 MB bar). ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4
 // only. Only when the QoS still has the builtin transports: transports set
 // otherwise (an XML profile, say) are left alone.
+std::atomic<bool> g_udp_only{false};  // use_udp_only()
+
 void apply_transports(fdds::DomainParticipantQos& pqos, const NodeOptions& opt) {
   if (!pqos.transport().use_builtin_transports || !pqos.transport().user_transports.empty()) return;
   pqos.transport().use_builtin_transports = false;
   const char* transport = std::getenv("ROUNDUP_DDS_TRANSPORT");
-  if (!transport || std::string(transport) != "udp") {
+  if (!g_udp_only.load() && (!transport || std::string(transport) != "udp")) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(opt.shm_segment_bytes);
     pqos.transport().user_transports.push_back(shm);
@@ -301,6 +303,8 @@ bool topic_kind_from_name(const std::string& name, TopicKind& k) {
   }
   return false;
 }
+
+void use_udp_only() { g_udp_only.store(true); }
 
 fdds::DomainParticipantQos participant_qos(const NodeOptions& opt) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -339,6 +343,11 @@ Node::Node(const NodeOptions& opt) : opt_(opt) {
   if (!participant_)
     throw std::runtime_error("cannot create a DDS participant on domain " +
                              std::to_string(opt.domain));
+  {
+    std::ostringstream g;
+    g << participant_->guid().guidPrefix;
+    spdlog::debug("DDS participant {} on domain {}, GUID prefix {}", opt.name, opt.domain, g.str());
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) {

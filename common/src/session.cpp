@@ -140,6 +140,17 @@ void StillHere::on_clock(int64_t tick, const std::vector<int>& live, fdds::DataW
   command_w->write(&still_here);
 }
 
+bool StallWatch::past_lease(clock::time_point now) {
+  gap_s_ = started_ ? std::chrono::duration<double>(now - last_).count() : 0.0;
+  started_ = true;
+  last_ = now;
+  if (gap_s_ < lease_s_) return false;
+  spdlog::warn("this process did not run for {:.1f} s (stopped, or starved of CPU), longer than its participant "
+               "lease ({:.1f} s): the other processes have dropped it",
+               gap_s_, lease_s_);
+  return true;
+}
+
 std::string uav_participant(int uav_id) {
   return participant_name(is_target_id(uav_id) ? "target" : "agent", uav_id);
 }

@@ -59,7 +59,9 @@ int TargetApp::run() {
   std::vector<dds::fdds::InstanceHandle_t> from;
   const std::string world_name = dds::participant_name("world");
   bool finished = false;
+  dds::StallWatch stall(node.options().lease_s);
   while (!stop_.load()) {
+    if (stall.past_lease(steady::now()) && !finished) return kRunAgain;
     clock_in.clear();
     sensor_in.clear();
     from.clear();

@@ -236,6 +236,49 @@ def case_stall():
         run.fail(f"expected the launcher's summary to say 'UAVs lost {n} ({n} of them rejoined)'")
 
 
+def case_stall_long():
+    """A target, then an agent, stall for 2.5 s of wall time each (5 s of sim time at 2x; one after the
+    other, so that each loss is re-agreed on its own), longer than the participant lease (1.5 s): every
+    peer drops them. Once running again each sees that it did not run
+    for longer than its lease, starts again with a new participant (over UDP: the old shared-memory port
+    is full of what was queued while it stalled), joins the run under way and is taken back as a
+    restarted process. Realtime, as term_restart: rejoining takes a few tenths of a second of discovery."""
+    (d,) = pick_domains(ARGS.index)
+    run = run_case("stall-long", "dispersed-free.yaml", d,
+                   ["--seed", "2", "--set", "uav.count=12", "--clock", "realtime", "--set", "runtime.time_scale=2",
+                    "--set", "time.t_hold=12", "--stop", "target:102@3", "--cont", "target:102@8",
+                    "--stop", "agent:4@9", "--cont", "agent:4@14"])
+    s = run.summary()
+    run.check_mission_ok(s)
+    ev = events(run)
+    for uid, role, logname in ((4, "agent", "agent-4.log"), (102, "target", "target-102.log")):
+        f = check_lost(run, s, uid, role=role, kind="stop", realtime_scale=2)
+        if f.get("lost_reason") != "participant lease expired":
+            run.fail(f"expected uav {uid} to be lost by its lease, got {f.get('lost_reason')!r}")
+        c = fault(run, s, "cont", uid)
+        if c.get("rejoined_tick") is None or c.get("allocated_tick") is None:
+            run.fail(f"expected uav {uid} to rejoin and the claims to agree with it, fault record {c}")
+        rj = [e for e in ev if e["kind"] == "uav_rejoined" and e["uav_id"] == uid]
+        if len(rj) != 1 or rj[0].get("reason") != "its process started again":
+            run.fail(f"expected one uav_rejoined event of uav {uid} as a restarted process, got {rj}")
+        text = lt.read(os.path.join(run.out, "logs", logname))
+        needles = ["longer than its participant lease", "starting again with a new DDS participant"]
+        for needle in needles + (["joined a run under way"] if role == "agent" else []):
+            if needle not in text:
+                run.fail(f"expected {logname} to say '{needle}'")
+        log(f"[{run.name}] uav {uid}: stopped at tick {f['injected_tick']}, lost at {f['lost_tick']}, continued "
+            f"at {c['injected_tick']}, rejoined at {c['rejoined_tick']} ({c.get('rejoin_wall_s')} s wall), "
+            f"claims agreed at {c['allocated_tick']}")
+    r = fault(run, s, "cont", 4)
+    assigned = {int(row[8]) for row in run.read_csv() if row[2] == "4" and int(row[0]) > r["allocated_tick"]}
+    if not assigned or assigned == {-1}:
+        run.fail(f"expected uav 4 to claim a target after tick {r['allocated_tick']}, got {assigned}")
+    n = 2 + len(check_slow_taken_back(run, s, [4, 102]))
+    fs = s.get("fault_summary", {})
+    if fs.get("uavs_lost") != n or fs.get("uavs_rejoined") != n:
+        run.fail(f"expected fault_summary uavs_lost {n} and uavs_rejoined {n}, got {fs}")
+
+
 def case_kill_land():
     """9 vs 3 with on_capture: land: 1, 2 and 3 mission agents killed at T = 6 s (the run without kills
     ends at 13.2 s); the mission succeeds."""
@@ -556,6 +599,7 @@ CASES = {
     "kill_spare": case_kill_spare,
     "kill_land": case_kill_land,
     "stall": case_stall,
+    "stall_long": case_stall_long,
     "term_restart": case_term_restart,
     "kill_target": case_kill_target,
     "kill_world": case_kill_world,

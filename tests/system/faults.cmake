@@ -22,6 +22,7 @@ endfunction()
 roundup_fault_test(kill_spare 180)     # 12 vs 3: 1, 2, 3 agents killed at 10 s; tick-deadline path (0.4 s)
 roundup_fault_test(kill_land 180)      # 9 vs 3 on_capture land: 1, 2, 3 agents killed at 6 s
 roundup_fault_test(stall 120)          # --stop/--cont of an agent and a target: lost, still here, taken back
+roundup_fault_test(stall_long 120)     # stalls past the lease: each starts a new participant and rejoins
 roundup_fault_test(term_restart 180)   # SIGTERM of an agent; kill + restart, the agent rejoins
 roundup_fault_test(kill_target 120)    # a target process killed: lost, removed, nobody assigned to it
 roundup_fault_test(kill_world 120)     # the world killed: the others exit 4, nothing hangs

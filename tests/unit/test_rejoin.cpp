@@ -98,5 +98,22 @@ TEST(StillHere, AProcessThatWasNeverLiveDoesNotAsk) {
   EXPECT_EQ(s.stale_through(), -1);
 }
 
+// A stall past the participant lease: the main loop's pass after it sees a
+// gap of at least the lease (and only that pass); a busy loop never does.
+TEST(StallWatch, TellsAPassThatCameALeaseOrMoreAfterThePreviousOne) {
+  dds::StallWatch w(1.5);
+  const Clock::time_point t0{};
+  const auto at = [&](double sec) { return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sec)); };
+  EXPECT_FALSE(w.past_lease(at(100.0)));  // the first pass has no previous one
+  EXPECT_DOUBLE_EQ(w.gap_s(), 0.0);
+  EXPECT_FALSE(w.past_lease(at(100.1)));
+  EXPECT_FALSE(w.past_lease(at(101.5)));  // 1.4 s: a short stall (StillHere's case)
+  EXPECT_NEAR(w.gap_s(), 1.4, 1e-9);
+  EXPECT_TRUE(w.past_lease(at(104.0)));   // 2.5 s: past the lease
+  EXPECT_NEAR(w.gap_s(), 2.5, 1e-9);
+  EXPECT_FALSE(w.past_lease(at(104.1)));  // measured from the pass before
+  EXPECT_TRUE(w.past_lease(at(105.6)));   // exactly the lease counts
+}
+
 }  // namespace
 }  // namespace roundup::world

@@ -83,6 +83,13 @@ struct NodeOptions {
   uint32_t shm_segment_bytes = 2u << 20;  ///< shared-memory segment per participant (see dds_node.cpp)
 };
 
+/// From now on, every participant this process creates uses UDPv4 only, as
+/// with ROUNDUP_DDS_TRANSPORT=udp. For a process that starts again after a
+/// stall past its lease (kRunAgain, process.hpp): the peers' shared-memory
+/// transport still holds its old port, filled while it stalled, and a new
+/// participant that gets the same port number may never hear them.
+void use_udp_only();
+
 /// The participant QoS of every roundup process: the factory's default
 /// (from the Fast DDS XML profile, if one is loaded: --profile FILE or
 /// FASTRTPS_DEFAULT_PROFILES_FILE) with our name, short lease and initial

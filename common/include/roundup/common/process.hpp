@@ -11,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "roundup/common/dds_node.hpp"
 #include "roundup/common/logging.hpp"
 
 namespace roundup {
@@ -23,6 +24,13 @@ enum ExitCode : int {
   kExitPeerLost = 4,      ///< the world (or a needed peer) disappeared or never came
   kExitInternal = 5,      ///< an unexpected error (message on stderr)
 };
+
+/// What App::run returns to be built again, with a new DDS participant: the
+/// process stalled (SIGSTOP, a starved machine) past its participant lease,
+/// so every other process dropped its participant (dds::StallWatch). The new
+/// App joins the run under way as a restarted process does. Never an exit
+/// code.
+constexpr int kRunAgain = -1;
 
 /// Block SIGINT/SIGTERM in the calling thread, so that every thread it
 /// starts afterwards (Fast DDS's included) inherits the mask and the signals
@@ -39,20 +47,33 @@ int run_process(const std::function<int()>& run, const std::function<void()>& st
 /// The tail every process main shares: block the stop signals, set up the
 /// log ("agent 3", level), build the application (its constructor creates
 /// the DDS entities; a failure is logged and gives kExitInternal), then run
-/// it with run_process. App has int run() and void stop().
+/// it with run_process. App has int run() and void stop(). A run that
+/// returns kRunAgain is followed by a new App (the old one, its participant
+/// included, is destroyed first); a stop signal that comes in between stays
+/// pending (blocked) and stops the new one.
 template <class App>
 int run_app(const std::string& log_name, const std::string& level,
             const std::function<std::unique_ptr<App>()>& make) {
   block_stop_signals();  // before any DDS thread exists
   setup_logging(log_name, level);
   std::unique_ptr<App> app;
-  try {
-    app = make();
-  } catch (const std::exception& e) {
-    spdlog::error("cannot start: {}", e.what());
-    return kExitInternal;
+  for (;;) {
+    if (app) {
+      app.reset();  // the old participant leaves the domain first
+      // Over UDPv4 only from now on (dds::use_udp_only says why).
+      dds::use_udp_only();
+      spdlog::info("starting again with a new DDS participant (over UDP), to rejoin the run as a restarted "
+                   "process");
+    }
+    try {
+      app = make();
+    } catch (const std::exception& e) {
+      spdlog::error("cannot start: {}", e.what());
+      return kExitInternal;
+    }
+    const int code = run_process([&] { return app->run(); }, [&] { app->stop(); });
+    if (code != kRunAgain) return code;
   }
-  return run_process([&] { return app->run(); }, [&] { app->stop(); });
 }
 
 }  // namespace roundup

@@ -106,6 +106,32 @@ class StillHere {
   clock::time_point last_sent_{};
 };
 
+/// A process stalled longer than its participant lease (SIGSTOP, a starved
+/// machine) has been dropped by every other process. When it runs again,
+/// Fast DDS 2.9.1 rediscovers its participant but, in most of our runs,
+/// never matches its endpoints again, so it would not even get the clock
+/// that tells it it is lost (docs/design-notes.md, "Stalled, then running
+/// again"). The main loop, which wakes at least every 0.1 s, calls
+/// past_lease() once per pass; when the time since the previous pass
+/// reached the lease, the process logs it and starts again with a new
+/// participant (kRunAgain, process.hpp). A shorter stall is StillHere's.
+class StallWatch {
+ public:
+  using clock = std::chrono::steady_clock;
+  explicit StallWatch(double lease_s) : lease_s_(lease_s) {}
+  /// One pass of the main loop at `now`. True (and a warning logged) when
+  /// the previous pass was at least the lease ago.
+  bool past_lease(clock::time_point now);
+  /// s of wall time between the last two passes.
+  double gap_s() const { return gap_s_; }
+
+ private:
+  double lease_s_;
+  bool started_ = false;
+  clock::time_point last_{};
+  double gap_s_ = 0.0;
+};
+
 /// The edge check of one sample: `content` is what validate() said about
 /// it; its writer must belong to the participant named `expected` (the
 /// world, "roundup-agent-N", ...). A rejection is counted in `log` and

@@ -257,6 +257,8 @@ UavIdFilterFactory& uav_id_filter_factory() {
 
 namespace {
 
+std::atomic<bool> g_udp_only{false};  // use_udp_only()
+
 // The builtin transports (shared memory + UDPv4), with a larger shared-
 // memory segment. A killed peer's port never releases the buffers queued to
 // it (up to its 512-message queue); with the default 512 KB segment those
@@ -268,9 +270,7 @@ namespace {
 // segment, so it counts in every process's resident memory (4 MB put the
 // world at 31.7 MB, over the 30 MB bar). ROUNDUP_DDS_TRANSPORT=udp (roundup-launch --transport udp): UDPv4
 // only. Only when the QoS still has the builtin transports: transports set
-// otherwise (an XML profile, say) are left alone.
-std::atomic<bool> g_udp_only{false};  // use_udp_only()
-
+// otherwise (an XML profile, say) are left alone; so does use_udp_only().
 void apply_transports(fdds::DomainParticipantQos& pqos, const NodeOptions& opt) {
   if (!pqos.transport().use_builtin_transports || !pqos.transport().user_transports.empty()) return;
   pqos.transport().use_builtin_transports = false;

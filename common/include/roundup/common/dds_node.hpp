@@ -84,7 +84,8 @@ struct NodeOptions {
 };
 
 /// From now on, every participant this process creates uses UDPv4 only, as
-/// with ROUNDUP_DDS_TRANSPORT=udp. For a process that starts again after a
+/// with ROUNDUP_DDS_TRANSPORT=udp (transports of an XML profile are left
+/// alone). For a process that starts again after a
 /// stall past its lease (kRunAgain, process.hpp): the peers' shared-memory
 /// transport still holds its old port, filled while it stalled, and a new
 /// participant that gets the same port number may never hear them.

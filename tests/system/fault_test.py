@@ -188,35 +188,28 @@ def case_kill_spare():
             f"wall, re-agreed after {[fault(run, s, 'kill', i)['realloc_ticks'] for i in ids]} ticks")
 
 
-def case_stall():
-    """A mission agent and a target stall (--stop: SIGSTOP) and run again (--cont: SIGCONT), each for less
-    than its participant lease (1.5 s), as a process on a loaded machine does. The tick deadline (0.3 s)
-    declares each lost; once it runs again it sees the clock leave it out, says it is still here, and is
-    taken back: live again, allocated, and the mission succeeds. (A stall longer than the lease: see
-    docs/design-notes.md "Failures and recovery".)"""
-    (d,) = pick_domains(ARGS.index)
-    # Over UDP, as kill_spare's simultaneous kills: on shared memory, one CI dry run in four (2026-12-17)
-    # had every UAV silent for 0.9 s at target 102's SIGSTOP (docs/design-notes.md "Stalled, then
-    # running again"), so that the world declared all of them lost.
-    run = run_case("stall", "dispersed-free.yaml", d,
-                   ["--seed", "2", "--set", "uav.count=12", "--set", "runtime.tick_deadline=0.3",
-                    "--set", "runtime.peer_wait=0.1", "--stop", "target:102@3", "--cont", "target:102@3.2",
-                    "--stop", "agent:4@4", "--cont", "agent:4@4.2", *UDP])
+def check_stalls_taken_back(run, lost, rejoined, needles, realtime_scale=None):
+    """What case_stall and case_stall_long check once agent 4 and target 102 were stopped and continued:
+    the mission succeeded; each was declared lost (`lost`: a text its lost_reason contains, and how to
+    name it), rejoined once (its uav_rejoined reason contains `rejoined`), and its log says every text
+    of needles[role]; agent 4 claims a target again once the claims agree; the fault summary counts
+    them, and any other process a loaded machine made miss the deadline. Returns that count."""
     s = run.summary()
     run.check_mission_ok(s)
     ev = events(run)
+    reason, named = lost
     for uid, role, logname in ((4, "agent", "agent-4.log"), (102, "target", "target-102.log")):
-        f = check_lost(run, s, uid, role=role, kind="stop")
-        if "no command for tick" not in f.get("lost_reason", ""):
-            run.fail(f"expected the tick deadline to declare uav {uid} lost, got {f.get('lost_reason')!r}")
+        f = check_lost(run, s, uid, role=role, kind="stop", realtime_scale=realtime_scale)
+        if reason not in f.get("lost_reason", ""):
+            run.fail(f"expected {named} to declare uav {uid} lost, got {f.get('lost_reason')!r}")
         c = fault(run, s, "cont", uid)
         if c.get("rejoined_tick") is None or c.get("allocated_tick") is None:
             run.fail(f"expected uav {uid} to rejoin and the claims to agree with it, fault record {c}")
         rj = [e for e in ev if e["kind"] == "uav_rejoined" and e["uav_id"] == uid]
-        if len(rj) != 1 or "still here" not in rj[0].get("reason", ""):
-            run.fail(f"expected one uav_rejoined event of uav {uid} saying it is still here, got {rj}")
+        if len(rj) != 1 or rejoined not in rj[0].get("reason", ""):
+            run.fail(f"expected one uav_rejoined event of uav {uid} saying '{rejoined}', got {rj}")
         text = lt.read(os.path.join(run.out, "logs", logname))
-        for needle in ("saying it is still here", "the world took this UAV back"):
+        for needle in needles[role]:
             if needle not in text:
                 run.fail(f"expected {logname} to say '{needle}'")
         log(f"[{run.name}] uav {uid}: stopped at tick {f['injected_tick']}, lost at {f['lost_tick']}, continued "
@@ -232,6 +225,26 @@ def case_stall():
     fs = s.get("fault_summary", {})
     if fs.get("uavs_lost") != n or fs.get("uavs_rejoined") != n:
         run.fail(f"expected fault_summary uavs_lost {n} and uavs_rejoined {n}, got {fs}")
+    return n
+
+
+def case_stall():
+    """A mission agent and a target stall (--stop: SIGSTOP) and run again (--cont: SIGCONT), each for less
+    than its participant lease (1.5 s), as a process on a loaded machine does. The tick deadline (0.3 s)
+    declares each lost; once it runs again it sees the clock leave it out, says it is still here, and is
+    taken back: live again, allocated, and the mission succeeds. (A stall longer than the lease:
+    case_stall_long.)"""
+    (d,) = pick_domains(ARGS.index)
+    # Over UDP, as kill_spare's simultaneous kills: on shared memory, one CI dry run in four (2026-12-17)
+    # had every UAV silent for 0.9 s at target 102's SIGSTOP (docs/design-notes.md "Stalled, then
+    # running again"), so that the world declared all of them lost.
+    run = run_case("stall", "dispersed-free.yaml", d,
+                   ["--seed", "2", "--set", "uav.count=12", "--set", "runtime.tick_deadline=0.3",
+                    "--set", "runtime.peer_wait=0.1", "--stop", "target:102@3", "--cont", "target:102@3.2",
+                    "--stop", "agent:4@4", "--cont", "agent:4@4.2", *UDP])
+    n = check_stalls_taken_back(
+        run, lost=("no command for tick", "the tick deadline"), rejoined="still here",
+        needles=dict.fromkeys(("agent", "target"), ["saying it is still here", "the world took this UAV back"]))
     if f"UAVs lost {n} ({n} of them rejoined)" not in run.stdout():
         run.fail(f"expected the launcher's summary to say 'UAVs lost {n} ({n} of them rejoined)'")
 
@@ -248,35 +261,10 @@ def case_stall_long():
                    ["--seed", "2", "--set", "uav.count=12", "--clock", "realtime", "--set", "runtime.time_scale=2",
                     "--set", "time.t_hold=12", "--stop", "target:102@3", "--cont", "target:102@8",
                     "--stop", "agent:4@9", "--cont", "agent:4@14"])
-    s = run.summary()
-    run.check_mission_ok(s)
-    ev = events(run)
-    for uid, role, logname in ((4, "agent", "agent-4.log"), (102, "target", "target-102.log")):
-        f = check_lost(run, s, uid, role=role, kind="stop", realtime_scale=2)
-        if f.get("lost_reason") != "participant lease expired":
-            run.fail(f"expected uav {uid} to be lost by its lease, got {f.get('lost_reason')!r}")
-        c = fault(run, s, "cont", uid)
-        if c.get("rejoined_tick") is None or c.get("allocated_tick") is None:
-            run.fail(f"expected uav {uid} to rejoin and the claims to agree with it, fault record {c}")
-        rj = [e for e in ev if e["kind"] == "uav_rejoined" and e["uav_id"] == uid]
-        if len(rj) != 1 or rj[0].get("reason") != "its process started again":
-            run.fail(f"expected one uav_rejoined event of uav {uid} as a restarted process, got {rj}")
-        text = lt.read(os.path.join(run.out, "logs", logname))
-        needles = ["longer than its participant lease", "starting again with a new DDS participant"]
-        for needle in needles + (["joined a run under way"] if role == "agent" else []):
-            if needle not in text:
-                run.fail(f"expected {logname} to say '{needle}'")
-        log(f"[{run.name}] uav {uid}: stopped at tick {f['injected_tick']}, lost at {f['lost_tick']}, continued "
-            f"at {c['injected_tick']}, rejoined at {c['rejoined_tick']} ({c.get('rejoin_wall_s')} s wall), "
-            f"claims agreed at {c['allocated_tick']}")
-    r = fault(run, s, "cont", 4)
-    assigned = {int(row[8]) for row in run.read_csv() if row[2] == "4" and int(row[0]) > r["allocated_tick"]}
-    if not assigned or assigned == {-1}:
-        run.fail(f"expected uav 4 to claim a target after tick {r['allocated_tick']}, got {assigned}")
-    n = 2 + len(check_slow_taken_back(run, s, [4, 102]))
-    fs = s.get("fault_summary", {})
-    if fs.get("uavs_lost") != n or fs.get("uavs_rejoined") != n:
-        run.fail(f"expected fault_summary uavs_lost {n} and uavs_rejoined {n}, got {fs}")
+    restarted = ["longer than its participant lease", "starting again with a new DDS participant"]
+    check_stalls_taken_back(
+        run, lost=("participant lease expired", "its lease"), rejoined="its process started again",
+        needles={"target": restarted, "agent": [*restarted, "joined a run under way"]}, realtime_scale=2)
 
 
 def case_kill_land():

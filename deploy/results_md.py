@@ -156,7 +156,12 @@ def main():
       "tenths of a metre from a static obstacle, 6 of them with neither turning circle free, until a "
       "moving obstacle came (the pin penalty took such runs from 13 to 7); 3 are on maps without static "
       "obstacles, two of them a pass of a moving obstacle taken because hovering was rated worse under "
-      "the growing doubt about the obstacle's course.")
+      "the growing doubt about the obstacle's course. Those 800 seeds (1-400, 1001-1400) are the ones the "
+      "last changes were measured on, and the study's seeds 1-100 are among them: on seeds no change was "
+      "chosen on (3001-3400 and 4001-4400) the mixed maps had 19 runs with a collision in 2400 (0.8 %), "
+      "against 7 in 2400 (0.3 %) on the seeds we tuned on (p = 0.03), and 97.8 % successes against "
+      "98.4 %. The study's single collision is at the lucky end: on fresh seeds expect two or three in its "
+      "1200 hungarian runs (docs/design-notes.md, \"Fresh seeds\").")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace roundup::agent {
 namespace {
@@ -390,15 +391,44 @@ std::array<double, N> rollout_clearances(const ControlInput& in, double v, doubl
     b.x = in.position;
     b.th = in.heading;
   }
+  // The squeeze (ours, control.squeeze_width W): a point with the nearest
+  // static and the nearest moving obstacle on opposite sides (directions to
+  // their centres more than 90 degrees apart) counts half of (static gap +
+  // moving gap - W) as its clearance, so a passage between them needs W
+  // more than two margins of free width. It keeps a UAV from entering such
+  // a passage; one already in it (its own position squeezed below the
+  // margin) is left to the other rules, which lead it out (rated by the
+  // squeeze, it would take the quickest way out even into a pin). Without
+  // it a pursuer flew into a 6 m passage, fled the moving obstacle into the
+  // static one's margin and hovered there pinned until it was hit
+  // (dispersed-mixed seed 371). docs/design-notes.md, "Fresh seeds".
+  //
   // Moving things may change course within the horizon (dynamic obstacles
   // redraw their velocity, targets dodge): their clearance shrinks by a
   // bound that grows with the look-ahead time.
-  const auto nearest = [&](const Vec2& x, double t) {
-    double worst = INFINITY;
+  const auto obstacle_gaps = [&](const Vec2& x, double t, bool with_squeeze) {
+    double worst = INFINITY, gs = INFINITY, gd = INFINITY;
+    Vec2 us{0, 0}, ud{0, 0};
     for (const auto& o : in.obstacles) {
-      const double unsure = o.velocity.squaredNorm() > 0 ? cp.obstacle_unsure * t : 0.0;
-      worst = std::min(worst, predicted_gap(x, o, t, up.radius) - unsure);
+      const bool moving = o.velocity.squaredNorm() > 0;
+      const double g = predicted_gap(x, o, t, up.radius) - (moving ? cp.obstacle_unsure * t : 0.0);
+      worst = std::min(worst, g);
+      if (with_squeeze && moving && g < gd) {
+        gd = g;
+        ud = o.position + o.velocity * t - x;
+      } else if (with_squeeze && !moving && g < gs) {
+        gs = g;
+        us = o.position - x;
+      }
     }
+    const bool squeezed = std::isfinite(gs) && std::isfinite(gd) && us.dot(ud) < 0;
+    return std::make_pair(worst, squeezed ? 0.5 * (gs + gd - cp.squeeze_width) : INFINITY);
+  };
+  const bool squeeze_on =
+      cp.squeeze_width > 0 && obstacle_gaps(in.position, 0.0, true).second >= cp.safety_margin;
+  const auto nearest = [&](const Vec2& x, double t) {
+    const auto [obstacles, squeeze] = obstacle_gaps(x, t, squeeze_on);
+    double worst = std::min(obstacles, squeeze);
     for (const auto& n : in.uavs)
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
     for (const auto& n : in.targets)

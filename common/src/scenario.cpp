@@ -528,6 +528,8 @@ std::vector<Field> make_fields() {
             "hovering must keep the margin to dynamic obstacles this long (<= safety_horizon: no extra check)"),
       field(control, "obstacle_unsure", &C::obstacle_unsure, non_negative(), "m/s",
             "how far a dynamic obstacle may deviate from its sensed velocity within the roll-out"),
+      field(control, "squeeze_width", &C::squeeze_width, closed(0, 50), "m",
+            "between a static and a dynamic obstacle on opposite sides, a roll-out point counts half of (the two gaps - this) as its clearance (0 = off)"),
       field(control, "unstick", &C::unstick, "",
             "when only hovering keeps the full margin (or obeys the one-step rule) but the law wants to move, move within a quarter of the margin (or let a neighbour gap shrink to 0.9 of it); when hovering itself is unsafe, let gaps shrink to a quarter (static obstacles) / half (neighbours) of the margin to escape"),
       field(control, "turn_after", &C::turn_after, non_negative(), "s",

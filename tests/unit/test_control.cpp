@@ -857,6 +857,60 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
   EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
 }
 
+// A squeeze (2026-12-18): a pursuer flew at full speed into the 6 m passage
+// between a static obstacle and a moving one, fled the moving one into the
+// static one's margin, and hovered there pinned until the moving one came
+// (dispersed-mixed seed 371). With control.squeeze_width, a roll-out point
+// between a static and a dynamic obstacle on opposite sides counts half of
+// (the two gaps - the width) as its clearance, unless the UAV is in such a
+// passage already. Here the passage ahead keeps
+// 3 m on either side of the straight line: straight on keeps the 2 m margin
+// to each obstacle alone, not the squeeze's (3 + 3 - 3) / 2 = 1.5 m.
+TEST(SafetyFilter, ASqueezeBetweenAStaticAndAMovingObstacleCountsBothGaps) {
+  ControlParams cp;
+  cp.obstacle_unsure = 0.0;  // the obstacle's course is known: only the squeeze rates the passage
+  const UavParams up;
+  const ArenaParams arena;
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.heading = 0.0;
+  in.step_dt = 0.1;
+  const double gap = 3.0;
+  in.obstacles = {ObstacleView{Vec2(115, 100 + up.radius + gap + 10.0), Vec2(0, 0), 10.0},
+                  ObstacleView{Vec2(115, 100 - up.radius - gap - 5.0), Vec2(0.01, 0), 5.0}};
+  const Vec2 desired(10, 0);
+  const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
+  ASSERT_NEAR(nominal.v, 10.0, 1e-9);
+  ASSERT_NEAR(nominal.omega, 0.0, 1e-9);
+  bool changed = true;
+  cp.squeeze_width = 0.0;  // off: each gap alone keeps the margin
+  safety_filter(in, nominal, desired, cp, up, arena, &changed);
+  EXPECT_FALSE(changed);
+  cp.squeeze_width = 3.0;
+  const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena, &changed);
+  EXPECT_TRUE(changed);
+  EXPECT_FALSE(c.v == nominal.v && c.omega == nominal.omega);
+  // Already in the passage (its own position squeezed below the margin), the
+  // UAV is left to the other rules: the same command as without the rating.
+  ControlInput inside = in;
+  inside.position = Vec2(115, 100);
+  const UnicycleCommand with = safety_filter(inside, nominal, desired, cp, up, arena);
+  cp.squeeze_width = 0.0;
+  const UnicycleCommand without = safety_filter(inside, nominal, desired, cp, up, arena);
+  EXPECT_EQ(with.v, without.v);
+  EXPECT_EQ(with.omega, without.omega);
+  cp.squeeze_width = 3.0;
+  // A moving obstacle alone, or two static ones, is no squeeze.
+  ControlInput alone = in;
+  alone.obstacles[0].velocity = Vec2(0.01, 0);
+  safety_filter(alone, nominal, desired, cp, up, arena, &changed);
+  EXPECT_FALSE(changed);
+  alone.obstacles[0].velocity = Vec2(0, 0);
+  alone.obstacles[1].velocity = Vec2(0, 0);
+  safety_filter(alone, nominal, desired, cp, up, arena, &changed);
+  EXPECT_FALSE(changed);
+}
+
 // Most collisions left (2026-12-18) were pursuers pinned a few tenths of a
 // metre from a static obstacle, nose in, where neither turning circle is
 // free, until a moving obstacle came: they had stepped there while fleeing

@@ -161,6 +161,12 @@ struct ControlParams {
   /// m/s: a dynamic obstacle may deviate from its sensed velocity by this
   /// much within the roll-out (they redraw their velocity every few seconds)
   double obstacle_unsure = 2.0;
+  /// m (ours): between a static and a dynamic obstacle on opposite sides,
+  /// the roll-out rates a point by half of (the two gaps - this width), so
+  /// that a passage needs this much more than two margins (0 = off).
+  /// docs/design-notes.md, "Fresh seeds": on 3600 runs of the mixed maps on
+  /// seeds no change was chosen on, collision runs 31 -> 19.
+  double squeeze_width = 3.0;
   /// when hovering is the only command keeping the full margin but the law
   /// wants to move, take the best moving one keeping a quarter of it; when
   /// no moving command obeys the one-step rule, relax it to a gap floor of

@@ -160,8 +160,12 @@ def main():
       "last changes were measured on, and the study's seeds 1-100 are among them: on seeds no change was "
       "chosen on (3001-3400 and 4001-4400) the mixed maps had 19 runs with a collision in 2400 (0.8 %), "
       "against 7 in 2400 (0.3 %) on the seeds we tuned on (p = 0.03), and 97.8 % successes against "
-      "98.4 %. The study's single collision is at the lucky end: on fresh seeds expect two or three in its "
-      "1200 hungarian runs (docs/design-notes.md, \"Fresh seeds\").")
+      "98.4 %; with seeds 5001-5400, 31 in 3600 (0.9 %). The squeeze rating of the safety layer (a "
+      "passage between a static and a moving obstacle needs 3 m more than two margins) took those 3600 "
+      "fresh runs from 31 to 19 collision runs (0.5 %) with 9 more successes; on the study's seeds it "
+      "changed neither the hungarian collision count nor, beyond a few runs, the successes (1192 -> 1188). "
+      "So on fresh seeds expect one or two collision runs in the study's 1200 hungarian runs "
+      "(docs/design-notes.md, \"Fresh seeds\").")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

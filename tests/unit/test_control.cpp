@@ -863,9 +863,9 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
 // (dispersed-mixed seed 371). With control.squeeze_width, a roll-out point
 // between a static and a dynamic obstacle on opposite sides counts half of
 // (the two gaps - the width) as its clearance, unless the UAV is in such a
-// passage already. Here the passage ahead keeps
-// 3 m on either side of the straight line: straight on keeps the 2 m margin
-// to each obstacle alone, not the squeeze's (3 + 3 - 3) / 2 = 1.5 m.
+// passage already. Here the passage ahead keeps 3 m on either side of the
+// straight line: straight on keeps the 2 m margin to each obstacle alone,
+// not the squeeze's (3 + 3 - 3) / 2 = 1.5 m.
 TEST(SafetyFilter, ASqueezeBetweenAStaticAndAMovingObstacleCountsBothGaps) {
   ControlParams cp;
   cp.obstacle_unsure = 0.0;  // the obstacle's course is known: only the squeeze rates the passage

@@ -725,6 +725,16 @@ TEST(SafetyFilter, OffWhenTheHorizonIsZero) {
   EXPECT_EQ(c.v, 10.0);
 }
 
+/// A UAV hovering at (100, 100), nose east (+x), with the world's 0.1 s
+/// step: the pose most safety-filter tests start from.
+ControlInput at_100_nose_east() {
+  ControlInput in;
+  in.position = Vec2(100, 100);
+  in.heading = 0.0;
+  in.step_dt = 0.1;
+  return in;
+}
+
 TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   // Two UAVs 3.5 m apart nose to nose, both sensed standing still: each
   // could start towards the other in the same tick. The one-step rule: with
@@ -734,10 +744,7 @@ TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   ControlParams cp;
   UavParams up;
   ArenaParams arena;
-  ControlInput in;
-  in.position = Vec2(100, 100);
-  in.heading = 0.0;
-  in.step_dt = 0.1;
+  ControlInput in = at_100_nose_east();
   const Vec2 other(103.5, 100);
   in.uavs = {NeighbourView{2, other, Vec2(0, 0)}};
   const UnicycleCommand c = safety_filter(in, {10.0, 0.0}, Vec2(10, 0), cp, up, arena);
@@ -841,10 +848,7 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
   ControlParams cp;
   UavParams up;
   ArenaParams arena;
-  ControlInput in;
-  in.position = Vec2(100, 100);
-  in.heading = 0.0;
-  in.step_dt = 0.1;
+  ControlInput in = at_100_nose_east();
   const ObstacleView wall_ahead{Vec2(100 + 1 + 1.5 + 10, 100), Vec2(0, 0), 10.0};
   in.obstacles = {wall_ahead, ObstacleView{Vec2(100 - 1 - 1.5 - 5, 100), Vec2(1, 0), 5.0}};
   const Vec2 desired(0, 10);
@@ -871,10 +875,7 @@ TEST(SafetyFilter, ASqueezeBetweenAStaticAndAMovingObstacleCountsBothGaps) {
   cp.obstacle_unsure = 0.0;  // the obstacle's course is known: only the squeeze rates the passage
   const UavParams up;
   const ArenaParams arena;
-  ControlInput in;
-  in.position = Vec2(100, 100);
-  in.heading = 0.0;
-  in.step_dt = 0.1;
+  ControlInput in = at_100_nose_east();
   const double gap = 3.0;
   in.obstacles = {ObstacleView{Vec2(115, 100 + up.radius + gap + 10.0), Vec2(0, 0), 10.0},
                   ObstacleView{Vec2(115, 100 - up.radius - gap - 5.0), Vec2(0.01, 0), 5.0}};
@@ -924,10 +925,7 @@ TEST(SafetyFilter, AStepIntoAPoseThatCannotTurnRoundRanksLower) {
   const ControlParams cp;
   const UavParams up;
   const ArenaParams arena;
-  ControlInput in;
-  in.position = Vec2(100, 100);
-  in.heading = 0.0;
-  in.step_dt = 0.1;
+  ControlInput in = at_100_nose_east();
   const double gap = 1.0, bearing = 60.0 * kPi / 180.0;
   const ObstacleView ahead{in.position + (up.radius + gap + 10.0) * Vec2(std::cos(bearing), std::sin(bearing)),
                            Vec2(0, 0), 10.0};
@@ -960,10 +958,7 @@ TEST(SafetyFilter, StepRuleHoldsForTheWorldsHeadingPerturbation) {
   ControlParams cp;
   UavParams up;
   ArenaParams arena;
-  ControlInput in;
-  in.position = Vec2(100, 100);
-  in.heading = 0.0;
-  in.step_dt = 0.1;
+  ControlInput in = at_100_nose_east();
   const double gap0 = 0.4;
   const ObstacleView below{Vec2(100, 100 - up.radius - gap0 - 10.0), Vec2(0, 0), 10.0};
   in.obstacles = {below};

@@ -327,6 +327,16 @@ int launch(const LaunchOptions& opt) {
       return kLaunchCrashed;
     }
 
+  // 1a. Shared-memory files of this domain left by an earlier run whose
+  // launcher was killed (kill -9 gives it no chance to clean up at its end;
+  // its children exit, but Fast DDS 2.9.1 leaves their port files, which
+  // `fastdds shm clean` does not remove). Only port files no live process
+  // holds; the data segments wait for the clean-up at the end (a few hundred
+  // ms of `fastdds shm clean`).
+  if (const int n = clean_shm(opt.domain, false); n > 0)
+    std::cerr << "roundup-launch: removed " << n << " shared-memory files of DDS domain " << opt.domain
+              << " left by an earlier run that was killed\n";
+
   // 1b. The discovery server, when asked for: started first, and every
   // process (this one included) becomes its client through
   // ROS_DISCOVERY_SERVER, which Fast DDS reads when a participant with

@@ -632,11 +632,9 @@ def case_greedy():
     run.check_ids(run.read_csv(), range(1, 10), [101, 102, 103])
 
 
-def case_ctrl_c():
-    """Ctrl-C (SIGINT) to the launcher during a realtime run: exit 1 within 15 s, an interrupted summary,
-    every child gone."""
-    (d,) = pick_domains(ARGS.index)
-    run = Launch("ctrl-c", scenario("smoke.yaml"), d, ["--clock", "realtime", "--set", "runtime.time_scale=1"],
+def start_realtime_smoke(name, domain):
+    """A realtime smoke run, returned a second after its world logged 'starting' (well under way)."""
+    run = Launch(name, scenario("smoke.yaml"), domain, ["--clock", "realtime", "--set", "runtime.time_scale=1"],
                  timeout=90).start()
     world_log = os.path.join(run.out, "logs", "world.log")
     deadline = time.monotonic() + 30
@@ -653,7 +651,15 @@ def case_ctrl_c():
         run.kill_everything()
         run.rc = run.proc.returncode
         run.fail("expected the world to log 'starting' within 30 s (or the launcher exited first)")
-    time.sleep(1.0)  # a second into the run, so that it is well under way
+    time.sleep(1.0)
+    return run
+
+
+def case_ctrl_c():
+    """Ctrl-C (SIGINT) to the launcher during a realtime run: exit 1 within 15 s, an interrupted summary,
+    every child gone."""
+    (d,) = pick_domains(ARGS.index)
+    run = start_realtime_smoke("ctrl-c", d)
     log(f"[{run.name}] world started; sending SIGINT to roundup-launch (pid {run.proc.pid})")
     t_int = time.monotonic()
     run.proc.send_signal(signal.SIGINT)
@@ -674,6 +680,50 @@ def case_ctrl_c():
         run.fail(f"expected summary.json 'interrupted': true, got {s.get('interrupted')!r}")
     if s.get("success") is True:
         run.fail("expected an interrupted run not to be a success")
+
+
+def case_killed_launcher():
+    """kill -9 of the launcher during a realtime run: its children exit by themselves, and the next run
+    on the same domain removes the shared-memory port files they left, says so, and leaves none."""
+    (d,) = pick_domains(ARGS.index)
+    killed = start_realtime_smoke("killed-launcher", d)
+    log(f"[{killed.name}] world started; sending SIGKILL to roundup-launch (pid {killed.proc.pid})")
+    os.kill(killed.proc.pid, signal.SIGKILL)
+    try:
+        killed.rc = killed.proc.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        killed.kill_everything()
+        killed.fail("expected roundup-launch to die at once of SIGKILL")
+    killed.pids = killed.parse_pids()
+    if not killed.pids:
+        killed.kill_everything()
+        killed.fail("expected 'processes: world=PID ...' on stderr before the kill, found none")
+    # Orphaned, the children lose their launcher: each must notice and exit by itself.
+    deadline = time.monotonic() + 30
+    alive = dict(killed.pids)
+    while alive and time.monotonic() < deadline:
+        for name, pid in list(alive.items()):
+            reap(pid)
+            if proc_state(pid) is None:
+                del alive[name]
+        time.sleep(0.2)
+    if alive:
+        killed.kill_everything()
+        killed.fail(f"expected every child to exit within 30 s of the launcher's kill -9; still alive: "
+                    f"{sorted(alive)} (killed them)")
+    left = [n for n in shm_port_files(d) if re.match(r"^fastrtps_port\d+$", n)]
+    log(f"[{killed.name}] every child exited; {len(left)} port files of domain {d} left: {left}")
+    after = Launch("after-killed-launcher", scenario("smoke.yaml"), d, timeout=90).start()
+    after.wait()
+    after.check_cleanup()
+    after.expect_rc(0)
+    said = re.search(rf"removed (\d+) shared-memory files of DDS domain {d} left by an earlier run that was killed",
+                     after.stderr())
+    if left and not said:
+        after.fail(f"expected the run after the kill to report removing the {len(left)} port files left in "
+                   f"domain {d} ({left})")
+    if not left and said:
+        after.fail("reported removing shared-memory files although none was left")
 
 
 def case_parallel():
@@ -715,6 +765,7 @@ CASES = {
     "bad_input": case_bad_input,
     "greedy": case_greedy,
     "ctrl_c": case_ctrl_c,
+    "killed_launcher": case_killed_launcher,
     "parallel": case_parallel,
 }
 

@@ -33,6 +33,7 @@ roundup_system_test(equivalence 300)  # roundup-sim == roundup-launch (smoke, fo
 roundup_system_test(bad_input 120)    # exit 2, the key named, nothing spawned
 roundup_system_test(greedy 180)       # --method greedy over DDS
 roundup_system_test(ctrl_c 120)       # SIGINT during a realtime run
+roundup_system_test(killed_launcher 150) # kill -9 of the launcher: children exit, the next run cleans /dev/shm
 roundup_system_test(parallel 240)     # two runs at once on two domains
 roundup_system_test(realtime_limited_sensing 150)  # realtime, sensing 40 m: fusion, agents agree
 roundup_system_test(auction 180)      # --method auction (group-free): bids over roundup/bid

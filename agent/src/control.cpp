@@ -362,10 +362,55 @@ ControlTerms compute_terms(const ControlInput& in, const ControlParams& cp, cons
 
 namespace {
 
+// The squeeze (ours, control.squeeze_width W): a point with the nearest
+// static and the nearest moving obstacle on opposite sides (directions to
+// their centres more than 90 degrees apart) counts half of (static gap +
+// moving gap - W) as its clearance, so a passage between them needs W
+// more than two margins of free width. It keeps a UAV from entering such
+// a passage; one already in it (its own position squeezed below the
+// margin) is left to the other rules, which lead it out (rated by the
+// squeeze, it would take the quickest way out even into a pin). Without
+// it a pursuer flew into a 6 m passage, fled the moving obstacle into the
+// static one's margin and hovered there pinned until it was hit
+// (dispersed-mixed seed 371). docs/design-notes.md, "Fresh seeds".
+//
+// Moving things may change course within the horizon (dynamic obstacles
+// redraw their velocity, targets dodge): their clearance shrinks by a
+// bound that grows with the look-ahead time.
+// Returns (the smallest obstacle gap at x, t ahead; the squeeze rating
+// there, +inf when not squeezed or `with_squeeze` is false).
+inline std::pair<double, double> obstacle_gaps(const ControlInput& in, const Vec2& x, double t, bool with_squeeze,
+                                               const ControlParams& cp, const UavParams& up) {
+  double worst = INFINITY, gs = INFINITY, gd = INFINITY;
+  Vec2 us{0, 0}, ud{0, 0};
+  for (const auto& o : in.obstacles) {
+    const bool moving = o.velocity.squaredNorm() > 0;
+    const double g = predicted_gap(x, o, t, up.radius) - (moving ? cp.obstacle_unsure * t : 0.0);
+    worst = std::min(worst, g);
+    if (with_squeeze && moving && g < gd) {
+      gd = g;
+      ud = o.position + o.velocity * t - x;
+    } else if (with_squeeze && !moving && g < gs) {
+      gs = g;
+      us = o.position - x;
+    }
+  }
+  const bool squeezed = std::isfinite(gs) && std::isfinite(gd) && us.dot(ud) < 0;
+  return std::make_pair(worst, squeezed ? 0.5 * (gs + gd - cp.squeeze_width) : INFINITY);
+}
+
+// Whether the roll-outs of this tick rate the squeeze: on, unless the UAV's
+// own position is already squeezed below the margin (see obstacle_gaps).
+// It depends on the position and the obstacles only, so safety_filter
+// works it out once for all of its roll-outs.
+bool squeeze_rated(const ControlInput& in, const ControlParams& cp, const UavParams& up) {
+  return cp.squeeze_width > 0 && obstacle_gaps(in, in.position, 0.0, true, cp, up).second >= cp.safety_margin;
+}
+
 // Smallest clearance (m, beyond the bodies' radii) along a constant
 // (v, omega) roll-out over the horizon, the sensed moving things continuing
 // at their sensed velocities.
-// `turn_time`: the turn is held this long, then the UAV flies straight (a
+// `turn_times`: the turn is held this long, then the UAV flies straight (a
 // constant turn of 1.5 s at full speed is most of a loop of radius R_min and
 // comes back to where it started, so a UAV boxed in by a moving obstacle saw
 // no way out and stayed until it was hit; ours).
@@ -373,10 +418,11 @@ namespace {
 // paths are the same until the first turn time, and a step whose position
 // equals an earlier branch's (bit for bit) takes that branch's distances, so
 // the result is, for each, exactly the plain roll-out's.
+// `squeeze_on`: rate the squeeze (squeeze_rated).
 template <std::size_t N>
 std::array<double, N> rollout_clearances(const ControlInput& in, double v, double omega, const ControlParams& cp,
                                          const UavParams& up, const ArenaParams& arena,
-                                         const std::array<double, N>& turn_times) {
+                                         const std::array<double, N>& turn_times, bool squeeze_on) {
   const double dt = 0.1;
   const int steps = std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / dt)));
   struct Branch {
@@ -391,43 +437,8 @@ std::array<double, N> rollout_clearances(const ControlInput& in, double v, doubl
     b.x = in.position;
     b.th = in.heading;
   }
-  // The squeeze (ours, control.squeeze_width W): a point with the nearest
-  // static and the nearest moving obstacle on opposite sides (directions to
-  // their centres more than 90 degrees apart) counts half of (static gap +
-  // moving gap - W) as its clearance, so a passage between them needs W
-  // more than two margins of free width. It keeps a UAV from entering such
-  // a passage; one already in it (its own position squeezed below the
-  // margin) is left to the other rules, which lead it out (rated by the
-  // squeeze, it would take the quickest way out even into a pin). Without
-  // it a pursuer flew into a 6 m passage, fled the moving obstacle into the
-  // static one's margin and hovered there pinned until it was hit
-  // (dispersed-mixed seed 371). docs/design-notes.md, "Fresh seeds".
-  //
-  // Moving things may change course within the horizon (dynamic obstacles
-  // redraw their velocity, targets dodge): their clearance shrinks by a
-  // bound that grows with the look-ahead time.
-  const auto obstacle_gaps = [&](const Vec2& x, double t, bool with_squeeze) {
-    double worst = INFINITY, gs = INFINITY, gd = INFINITY;
-    Vec2 us{0, 0}, ud{0, 0};
-    for (const auto& o : in.obstacles) {
-      const bool moving = o.velocity.squaredNorm() > 0;
-      const double g = predicted_gap(x, o, t, up.radius) - (moving ? cp.obstacle_unsure * t : 0.0);
-      worst = std::min(worst, g);
-      if (with_squeeze && moving && g < gd) {
-        gd = g;
-        ud = o.position + o.velocity * t - x;
-      } else if (with_squeeze && !moving && g < gs) {
-        gs = g;
-        us = o.position - x;
-      }
-    }
-    const bool squeezed = std::isfinite(gs) && std::isfinite(gd) && us.dot(ud) < 0;
-    return std::make_pair(worst, squeezed ? 0.5 * (gs + gd - cp.squeeze_width) : INFINITY);
-  };
-  const bool squeeze_on =
-      cp.squeeze_width > 0 && obstacle_gaps(in.position, 0.0, true).second >= cp.safety_margin;
   const auto nearest = [&](const Vec2& x, double t) {
-    const auto [obstacles, squeeze] = obstacle_gaps(x, t, squeeze_on);
+    const auto [obstacles, squeeze] = obstacle_gaps(in, x, t, squeeze_on, cp, up);
     double worst = std::min(obstacles, squeeze);
     for (const auto& n : in.uavs)
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
@@ -473,9 +484,8 @@ std::array<double, N> rollout_clearances(const ControlInput& in, double v, doubl
 }
 
 double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
-                         const UavParams& up, const ArenaParams& arena,
-                         double turn_time = INFINITY) {
-  return rollout_clearances<1>(in, v, omega, cp, up, arena, {turn_time})[0];
+                         const UavParams& up, const ArenaParams& arena, bool squeeze_on) {
+  return rollout_clearances<1>(in, v, omega, cp, up, arena, {INFINITY}, squeeze_on)[0];
 }
 
 // A hovering unicycle cannot turn (|omega| <= v / r_min): once a moving
@@ -639,6 +649,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   constexpr double kSlackTol = -1e-9;
   const double turn_floor = 0.25 * cp.safety_margin;
   const double turn_clear_now = turn_clearance(in, in.position, in.heading, up);
+  const bool squeeze_on = squeeze_rated(in, cp, up);
   const bool turnable_now = turn_clear_now >= turn_floor;
   // The pin test of the loop below: a step pins the UAV when, after it, the
   // better turning circle keeps less than pin_floor from the static
@@ -667,7 +678,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // `rolled`: the constant-turn roll-out's clearance, when already known.
   const auto clearance = [&](double v, double w, double rolled = NAN) {
     if (v <= 0.0 && !std::isnan(hover_clear)) return hover_clear;
-    double c = std::isnan(rolled) ? rollout_clearance(in, v, w, cp, up, arena) : rolled;
+    double c = std::isnan(rolled) ? rollout_clearance(in, v, w, cp, up, arena, squeeze_on) : rolled;
     if (v <= 0.0 && cp.hover_horizon > cp.safety_horizon) c = std::min(c, hover_clearance(in, cp, up));
     // A step into a pose from which it could never turn round ranks below
     // every command of the first two tiers. Note: a turning command is then
@@ -750,7 +761,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       double clear;
       if (iw != 0 && v > 0.0) {
         const std::array<double, 3> r =
-            rollout_clearances<3>(in, v, w, cp, up, arena, {INFINITY, 0.5, 1.0});
+            rollout_clearances<3>(in, v, w, cp, up, arena, {INFINITY, 0.5, 1.0}, squeeze_on);
         clear = clearance(v, w, r[0]);
         for (std::size_t i = 1; i < 3; ++i) clear = std::max(clear, r[i]);
       } else {

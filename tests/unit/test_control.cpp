@@ -741,7 +741,13 @@ TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   // a gap (beyond the radii) below margin + one full-speed step, here
   // 3.5 - 2 = 1.5 m < 2 + 10 * 0.1 = 3 m, the position after one tick may not
   // be closer to the other's current position than now.
+  // Hovering must be safe over the horizon here, else the escape rule
+  // relaxes the one-step rule: so the 2.25 s horizon (the default until
+  // 2026-12-18). Over the 3 s default the neighbour's growing doubt rates
+  // hovering below 0.75 of the margin, and the escape rule lets the gap
+  // shrink to half the margin, no further (below).
   ControlParams cp;
+  cp.safety_horizon = 2.25;
   UavParams up;
   ArenaParams arena;
   ControlInput in = at_100_nose_east();
@@ -752,6 +758,10 @@ TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
   EXPECT_GE((next - other).norm(), (in.position - other).norm() - 1e-9);
   EXPECT_LE(std::abs(c.omega), c.v / up.r_min + 1e-12);
+  const ControlParams dflt;
+  const UnicycleCommand e = safety_filter(in, {10.0, 0.0}, Vec2(10, 0), dflt, up, arena);
+  const Vec2 after = in.position + e.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  EXPECT_GE((after - other).norm() - 2.0 * up.radius, 0.5 * dflt.safety_margin - 1e-9);
   // facing away, it may leave at full speed
   in.heading = kPi;
   const UnicycleCommand away = safety_filter(in, {10.0, 0.0}, Vec2(-10, 0), cp, up, arena);
@@ -922,7 +932,12 @@ TEST(SafetyFilter, ASqueezeBetweenAStaticAndAMovingObstacleCountsBothGaps) {
 // 5 m/s on a right turn without the penalty, a step after which neither
 // circle keeps that floor; with it, a command that can still turn round.
 TEST(SafetyFilter, AStepIntoAPoseThatCannotTurnRoundRanksLower) {
-  const ControlParams cp;
+  // The geometry was built for the 2.25 s horizon, the default until
+  // 2026-12-18. With 3 s the obstacle from behind is judged to reach every
+  // command that can still turn round, and the last tier takes the right
+  // turn into the pin (its clearance less the penalty is still the best).
+  ControlParams cp;
+  cp.safety_horizon = 2.25;
   const UavParams up;
   const ArenaParams arena;
   ControlInput in = at_100_nose_east();

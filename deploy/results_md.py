@@ -164,8 +164,16 @@ def main():
       "passage between a static and a moving obstacle needs 3 m more than two margins) took those 3600 "
       "fresh runs from 31 to 19 collision runs (0.5 %) with 9 more successes; on the study's seeds it "
       "changed neither the hungarian collision count nor, beyond a few runs, the successes (1192 -> 1188). "
-      "So on fresh seeds expect one or two collision runs in the study's 1200 hungarian runs "
-      "(docs/design-notes.md, \"Fresh seeds\").")
+      "What was left on fresh seeds were pursuers pinned in pockets between a static obstacle and moving "
+      "ones, which the 2.25 s roll-out saw too late; a 3 s safety horizon (2026-12-18, evening) took 2500 "
+      "fresh-seed runs (mixed maps, seeds 7001-7400; 13 scenarios, seeds 8001-8100) from 8 collision runs "
+      "to 0 (sign test p = 0.008) with 4 more successes, at 48 % more instructions in the one-process runner and 2-3 % fewer "
+      "lockstep ticks/s over DDS (docs/benchmarks.md). In this "
+      "study it took hungarian from 1188 to 1196 successes; the one collision run of before "
+      "(formation-dynamic seed 78) is gone, and another is left: formation-mixed seed 97, a pursuer "
+      "that hovered for more than 10 s 2 m from the north wall, a static obstacle 12 m on its other "
+      "side, hit at 53.6 s by a moving obstacle that had come within 1.2 m of it 5 s before "
+      "(docs/design-notes.md, \"Fresh seeds\" and \"Safety horizon\").")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

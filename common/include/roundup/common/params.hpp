@@ -153,10 +153,11 @@ struct ControlParams {
   /// 2.25 s since 2026-12-15 (was 1.5): paired on the same 4800 runs (12
   /// scenarios x seeds 1-200 and 1001-1200) the runs with a collision fell
   /// from 41 to 14 with no change in successes. 3 s since 2026-12-18: on
-  /// 2500 runs of fresh seeds (the mixed maps, seeds 7001-7400; the 13
-  /// scenarios, seeds 8001-8100) collision runs 8 -> 0, successes 2467 ->
-  /// 2471; it sees a pocket between a static and a moving obstacle before
-  /// the UAV is in it (docs/design-notes.md, "Safety horizon").
+  /// 4300 runs of fresh seeds (the mixed maps, seeds 7001-7400; the 13
+  /// scenarios, seeds 8001-8100; the 6 with moving obstacles, seeds
+  /// 6001-6300) collision runs 13 -> 5, successes 4247 -> 4240; it sees a
+  /// pocket between a static and a moving obstacle before the UAV is in it
+  /// (docs/design-notes.md, "Safety horizon").
   double safety_horizon = 3.0;  ///< s
   double safety_margin = 2.0;   ///< m beyond the bodies' radii (sensed positions are noisy)
   /// s: hovering (v = 0, where a unicycle cannot turn) must keep the margin

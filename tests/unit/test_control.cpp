@@ -735,6 +735,12 @@ ControlInput at_100_nose_east() {
   return in;
 }
 
+/// Where the world puts a UAV after one tick at speed v: it moves along its
+/// pre-step heading (the turn of the tick applies to the next one).
+Vec2 after_one_tick(const ControlInput& in, double v) {
+  return in.position + v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+}
+
 TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   // Two UAVs 3.5 m apart nose to nose, both sensed standing still: each
   // could start towards the other in the same tick. The one-step rule: with
@@ -755,12 +761,12 @@ TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   in.uavs = {NeighbourView{2, other, Vec2(0, 0)}};
   const UnicycleCommand c = safety_filter(in, {10.0, 0.0}, Vec2(10, 0), cp, up, arena);
   // the world moves along the pre-step heading
-  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  const Vec2 next = after_one_tick(in, c.v);
   EXPECT_GE((next - other).norm(), (in.position - other).norm() - 1e-9);
   EXPECT_LE(std::abs(c.omega), c.v / up.r_min + 1e-12);
   const ControlParams dflt;
   const UnicycleCommand e = safety_filter(in, {10.0, 0.0}, Vec2(10, 0), dflt, up, arena);
-  const Vec2 after = in.position + e.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  const Vec2 after = after_one_tick(in, e.v);
   EXPECT_GE((after - other).norm() - 2.0 * up.radius, 0.5 * dflt.safety_margin - 1e-9);
   // facing away, it may leave at full speed
   in.heading = kPi;
@@ -840,7 +846,7 @@ TEST(SafetyFilter, TwoHoveringNeighboursNoseToNoseCanLeave) {
   ASSERT_GT(nominal.v, 0.0);
   const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
   EXPECT_GT(c.v, 0.0);
-  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  const Vec2 next = after_one_tick(in, c.v);
   EXPECT_GE((next - other).norm() - 2.0 * up.radius, 0.9 * cp.safety_margin - 1e-9);
   EXPECT_LT((next - other).norm(), (in.position - other).norm());  // it does close in a little
   // without the unstick rules: the old deadlock
@@ -865,7 +871,7 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
   const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
   const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
   EXPECT_GT(c.v, 0.0);
-  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  const Vec2 next = after_one_tick(in, c.v);
   EXPECT_GE((next - wall_ahead.position).norm() - wall_ahead.radius - up.radius, 0.25 * cp.safety_margin - 1e-9);
   cp.unstick = false;  // the old behaviour: it hovers
   EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
@@ -958,7 +964,7 @@ TEST(SafetyFilter, AStepIntoAPoseThatCannotTurnRoundRanksLower) {
   const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
   const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
   EXPECT_GT(c.v, 0.0);
-  const Vec2 next = in.position + c.v * in.step_dt * Vec2(std::cos(in.heading), std::sin(in.heading));
+  const Vec2 next = after_one_tick(in, c.v);
   EXPECT_TRUE(turnable(next, in.heading + c.omega * in.step_dt)) << "took v " << c.v << " omega " << c.omega;
 }
 

@@ -30,10 +30,51 @@ constexpr double kUnsureSpeed = 1.0;
 
 /// Surface-to-body gap at x to obstacle o moved t seconds along its
 /// (sensed) velocity; body_radius is the UAV's. The roll-outs of the safety
-/// layer, hovering and slot tracking all measure clearance this way.
+/// layer, hovering and slot tracking all measure clearance this way (the
+/// first two less the doubt of the motion model: assumed_obstacle_gap).
 double predicted_gap(const Vec2& x, const ObstacleView& o, double t, double body_radius) {
   return (x - (o.position + o.velocity * t)).norm() - o.radius - body_radius;
 }
+
+}  // namespace
+
+ObstacleMotion obstacle_motion(const Params& p, int64_t tick) {
+  ObstacleMotion m;
+  if (p.control.obstacle_model != ObstacleModel::Redraw || !(p.obstacles.redraw_period > 0) || !(p.time.dt > 0))
+    return m;
+  // The world's period in ticks (world.cpp); its step from tick k draws
+  // new velocities when k is a positive multiple of it. At tick 0 nothing
+  // is redrawn, but redraw_in = 0 there only makes the model more careful.
+  const int64_t period = std::max<int64_t>(1, std::llround(p.obstacles.redraw_period / p.time.dt));
+  const int64_t k = std::max<int64_t>(0, tick);
+  m.redraw_in = static_cast<double>((period - k % period) % period) * p.time.dt;
+  m.v_lo = p.obstacles.dynamic_v_lo;
+  m.v_hi = p.obstacles.dynamic_v_hi;
+  m.velocity_unsure = p.control.velocity_unsure;
+  return m;
+}
+
+double assumed_obstacle_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
+                            const ControlParams& cp, const UavParams& up) {
+  const ObstacleMotion& m = in.obstacle_motion;
+  if (m.redraw_in < 0) return predicted_gap(x, o, t, up.radius) - cp.obstacle_unsure * t;
+  // Redraw: the sensed velocity for t1, then tau of any velocity in the box
+  // [v_lo, v_hi]^2 (after a second redraw within t too: the box is convex,
+  // so tau1 * box + tau2 * box = (tau1 + tau2) * box). The positions it can
+  // reach form the box c1 + tau * [v_lo, v_hi]^2, whose nearest point to x
+  // is the clamp below. Reflection at the walls is not modelled (as in the
+  // drift model).
+  const double t1 = std::min(t, m.redraw_in);
+  const Vec2 c1 = o.position + o.velocity * t1;
+  Vec2 nearest = c1;
+  const double tau = t - t1;
+  if (tau > 0)
+    nearest = c1 + tau * Vec2(std::clamp((x.x() - c1.x()) / tau, m.v_lo, m.v_hi),
+                              std::clamp((x.y() - c1.y()) / tau, m.v_lo, m.v_hi));
+  return (x - nearest).norm() - o.radius - up.radius - m.velocity_unsure * t1;
+}
+
+namespace {
 
 /// (14) magnitude beta * (D_max - d)^2 / d^3 for a surface distance d
 /// (floored), zero at or beyond D_max, capped at kMaxRepulsion.
@@ -385,7 +426,7 @@ inline std::pair<double, double> obstacle_gaps(const ControlInput& in, const Vec
   Vec2 us{0, 0}, ud{0, 0};
   for (const auto& o : in.obstacles) {
     const bool moving = o.velocity.squaredNorm() > 0;
-    const double g = predicted_gap(x, o, t, up.radius) - (moving ? cp.obstacle_unsure * t : 0.0);
+    const double g = moving ? assumed_obstacle_gap(in, x, o, t, cp, up) : predicted_gap(x, o, t, up.radius);
     worst = std::min(worst, g);
     if (with_squeeze && moving && g < gd) {
       gd = g;
@@ -500,7 +541,7 @@ double hover_clearance(const ControlInput& in, const ControlParams& cp, const Ua
     if (o.velocity.squaredNorm() <= 0) continue;  // static: hovering keeps its distance
     for (int s = 1; s <= steps; ++s) {
       const double t = s * dt;
-      worst = std::min(worst, predicted_gap(in.position, o, t, up.radius) - cp.obstacle_unsure * t);
+      worst = std::min(worst, assumed_obstacle_gap(in, in.position, o, t, cp, up));
     }
   }
   return worst;

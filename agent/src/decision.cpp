@@ -129,6 +129,7 @@ ControlInput AgentCore::control_input(const SensorFrame& frame,
   in.speed = frame.speed;
   in.step_dt = p_.time.dt;  // one tick, for the safety layer's one-step rule
   in.heading_sigma = p_.noise.heading_sigma_deg * kPi / 180.0;
+  in.obstacle_motion = obstacle_motion(p_, frame.tick);
   for (const auto& d : frame.uavs) in.uavs.push_back(NeighbourView{d.uav_id, d.position, d.velocity});
   for (const auto& d : frame.targets)
     in.targets.push_back(NeighbourView{d.uav_id, d.position, d.velocity});

@@ -12,6 +12,7 @@ const char* to_string(Method m) {
   return "?";
 }
 const char* to_string(OnCapture m) { return m == OnCapture::Hold ? "hold" : "land"; }
+const char* to_string(ObstacleModel m) { return m == ObstacleModel::Drift ? "drift" : "redraw"; }
 const char* to_string(EscapeMode m) {
   switch (m) {
     case EscapeMode::Dispersed: return "dispersed";

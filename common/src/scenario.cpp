@@ -234,6 +234,7 @@ struct Codec<std::vector<int>> {
 std::vector<ClockMode> enum_values(ClockMode) { return {ClockMode::Lockstep, ClockMode::Realtime}; }
 std::vector<Method> enum_values(Method) { return {Method::Hungarian, Method::Greedy, Method::Auction}; }
 std::vector<OnCapture> enum_values(OnCapture) { return {OnCapture::Hold, OnCapture::Land}; }
+std::vector<ObstacleModel> enum_values(ObstacleModel) { return {ObstacleModel::Drift, ObstacleModel::Redraw}; }
 std::vector<EscapeMode> enum_values(EscapeMode) {
   return {EscapeMode::Dispersed, EscapeMode::Formation, EscapeMode::Group};
 }
@@ -526,8 +527,14 @@ std::vector<Field> make_fields() {
             "clearance the safety layer keeps beyond the bodies' radii"),
       field(control, "hover_horizon", &C::hover_horizon, closed(0, 10), "s",
             "hovering must keep the margin to dynamic obstacles this long (<= safety_horizon: no extra check)"),
+      field(control, "obstacle_model", &C::obstacle_model, "",
+            "how the safety layer predicts a dynamic obstacle: drift = along its sensed velocity, off by up to "
+            "obstacle_unsure per second; redraw = the sensed velocity (off by up to velocity_unsure per second) "
+            "until the next redraw, then any velocity the redraw may draw"),
       field(control, "obstacle_unsure", &C::obstacle_unsure, non_negative(), "m/s",
-            "how far a dynamic obstacle may deviate from its sensed velocity within the roll-out"),
+            "obstacle_model drift: how far a dynamic obstacle may deviate from its sensed velocity within the roll-out"),
+      field(control, "velocity_unsure", &C::velocity_unsure, non_negative(), "m/s",
+            "obstacle_model redraw: how far a sensed obstacle velocity may be off until the next redraw"),
       field(control, "squeeze_width", &C::squeeze_width, closed(0, 50), "m",
             "between a static and a dynamic obstacle on opposite sides, a roll-out point counts half of (the two gaps - this) as its clearance (0 = off)"),
       field(control, "unstick", &C::unstick, "",

@@ -249,6 +249,7 @@ Command escape_command(const SensorFrame& frame, int index, const Params& p) {
   in.heading = frame.heading;
   in.speed = frame.speed;
   in.step_dt = p.time.dt;  // one tick, for the safety layer's one-step rule
+  in.obstacle_motion = agent::obstacle_motion(p, frame.tick);
   for (const auto& d : frame.uavs) in.uavs.push_back(agent::NeighbourView{d.uav_id, d.position, d.velocity});
   for (const auto& d : frame.targets) in.uavs.push_back(agent::NeighbourView{d.uav_id, d.position, d.velocity});
   for (const auto& o : frame.obstacles) in.obstacles.push_back(agent::ObstacleView{o.position, o.velocity, o.radius});

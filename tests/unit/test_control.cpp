@@ -8,6 +8,7 @@
 
 #include "roundup/agent/control.hpp"
 #include "roundup/common/rng.hpp"
+#include "roundup/world/world.hpp"
 
 namespace roundup::agent {
 namespace {
@@ -1150,6 +1151,106 @@ TEST(TurnCommitment, OffWhenTurnAfterIsZero) {
     EXPECT_EQ(t.before(3.0, 5.0, cp, 0.1), 0);
     t.after({0.0, 0.0}, 5.0, cp);
   }
+}
+
+
+// ------------------------------------------------ obstacle model (ours)
+
+// The gap the safety layer assumes to a dynamic obstacle, by hand. UAV of
+// radius 1 at the origin; obstacle of radius 5 at (20, 0) sensed moving at
+// (-1, 0).
+TEST(ObstacleModel, AssumedGapsByHand) {
+  ControlParams cp;
+  cp.obstacle_unsure = 2.0;
+  const UavParams up;  // radius 1
+  ControlInput in;
+  const ObstacleView o{Vec2(20, 0), Vec2(-1, 0), 5.0};
+  // drift (no redraw known): centre (20 - 3, 0) after 3 s, less 2 m/s x 3 s:
+  // 17 - 5 - 1 - 6 = 5.
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 3.0, cp, up), 5.0, kEps);
+  // redraw in 1 s, components of the new velocity in [-1, 2], sensed
+  // velocity off by up to 0.5 m/s:
+  in.obstacle_motion = ObstacleMotion{1.0, -1.0, 2.0, 0.5};
+  // before the redraw: centre (19, 0), 19 - 6 - 0.5 x 1 = 12.5
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 1.0, cp, up), 12.5, kEps);
+  // 3 s: (19, 0) after 1 s, then 2 s of at most -1 m/s in x: (17, 0),
+  // 17 - 6 - 0.5 = 10.5 (the drift model's doubt would say 5)
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 3.0, cp, up), 10.5, kEps);
+  // towards (30, 10) it can go at up to (2, 2): (19, 0) + 2 x (2, 2) =
+  // (23, 4), sqrt(7^2 + 6^2) - 6 - 0.5
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(30, 10), o, 3.0, cp, up), std::sqrt(85.0) - 6.5, kEps);
+  // a point the box reaches exactly: (19, 0) + 2 x (1, 0.5) = (21, 1) is
+  // inside the obstacle then: 0 - 6 - 0.5
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(21, 1), o, 3.0, cp, up), -6.5, kEps);
+  // redrawn this very step: the box from the start, (20, 0) + 1 x (-1, 0)
+  in.obstacle_motion.redraw_in = 0.0;
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 1.0, cp, up), 19.0 - 6.0, kEps);
+}
+
+TEST(ObstacleModel, RedrawTimesFollowTheWorldsPeriod) {
+  Params p;  // redraw_period 2 s, dt 0.1 s: every 20 ticks
+  ASSERT_EQ(p.control.obstacle_model, ObstacleModel::Redraw);
+  EXPECT_NEAR(obstacle_motion(p, 0).redraw_in, 0.0, kEps);
+  EXPECT_NEAR(obstacle_motion(p, 1).redraw_in, 1.9, kEps);
+  EXPECT_NEAR(obstacle_motion(p, 19).redraw_in, 0.1, kEps);
+  EXPECT_NEAR(obstacle_motion(p, 20).redraw_in, 0.0, kEps);
+  EXPECT_NEAR(obstacle_motion(p, 25).redraw_in, 1.5, kEps);
+  const ObstacleMotion m = obstacle_motion(p, 7);
+  EXPECT_EQ(m.v_lo, p.obstacles.dynamic_v_lo);
+  EXPECT_EQ(m.v_hi, p.obstacles.dynamic_v_hi);
+  EXPECT_EQ(m.velocity_unsure, p.control.velocity_unsure);
+  p.control.obstacle_model = ObstacleModel::Drift;
+  EXPECT_LT(obstacle_motion(p, 7).redraw_in, 0.0);
+}
+
+// The model against the world itself: from every tick of 40 s of 20 moving
+// obstacles (sensed without noise, so velocity_unsure 0), every position an
+// obstacle takes over the next 3 s is one the model allows (distance 0 to
+// the set it can reach). Obstacles near a wall are left out: their
+// reflection is not modelled. One tick late on the redraw, the model misses
+// some.
+TEST(ObstacleModel, TheWorldsObstaclesStayWhereTheRedrawModelAllows) {
+  Params p;
+  p.uav.count = 0;
+  p.target.count = 0;
+  p.obstacles.static_count = 0;
+  p.obstacles.dynamic_count = 20;
+  p.control.velocity_unsure = 0.0;
+  p.time.t_max = 1000;
+  world::World w(p);
+  std::vector<std::vector<world::Obstacle>> ticks{w.obstacles()};
+  for (int k = 0; k < 430; ++k) {
+    w.step({});
+    ticks.push_back(w.obstacles());
+  }
+  const int ahead = 30;
+  const ControlParams cp = p.control;
+  UavParams point;
+  point.radius = 0.0;
+  int checked = 0, missed_late = 0;
+  for (int k = 0; k + ahead < static_cast<int>(ticks.size()); ++k) {
+    ControlInput in;
+    in.obstacle_motion = obstacle_motion(p, k);
+    ControlInput late = in;
+    late.obstacle_motion.redraw_in += p.time.dt;
+    for (std::size_t i = 0; i < ticks[k].size(); ++i) {
+      const world::Obstacle& o = ticks[k][i];
+      const double reach = o.radius + 3.0 * 2.0 * std::sqrt(2.0);  // 3 s at up to |(2, 2)| m/s
+      if (o.position.x() < reach || o.position.y() < reach || o.position.x() > p.arena.width - reach ||
+          o.position.y() > p.arena.height - reach)
+        continue;
+      const ObstacleView view{o.position, o.velocity, 0.0};
+      for (int s = 1; s <= ahead; ++s) {
+        const Vec2 x = ticks[k + s][i].position;
+        ASSERT_LE(assumed_obstacle_gap(in, x, view, s * p.time.dt, cp, point), 1e-9)
+            << "obstacle " << i << " from tick " << k << ", " << s << " ticks ahead";
+        ++checked;
+        if (assumed_obstacle_gap(late, x, view, s * p.time.dt, cp, point) > 1e-6) ++missed_late;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000);
+  EXPECT_GT(missed_late, 0);
 }
 
 }  // namespace

@@ -103,6 +103,8 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(control.track_clearance);
   ROUNDUP_EXPECT_FIELD(control.smoothing);
   ROUNDUP_EXPECT_FIELD(control.squeeze_width);
+  ROUNDUP_EXPECT_FIELD(control.obstacle_model);
+  ROUNDUP_EXPECT_FIELD(control.velocity_unsure);
   ROUNDUP_EXPECT_FIELD(allocation.k);
   ROUNDUP_EXPECT_FIELD(allocation.r_form);
   ROUNDUP_EXPECT_FIELD(allocation.r_enc);
@@ -384,6 +386,8 @@ Params unusual_params() {
   p.runtime.tick_deadline = 2.1;
   p.runtime.peer_wait = 0.51;
   p.control.squeeze_width = 2.9999999999999996;
+  p.control.obstacle_model = ObstacleModel::Drift;
+  p.control.velocity_unsure = 0.7000000000000001;
   p.runtime.startup_timeout = 31;
   p.runtime.lost_remove_after = 5.1;
   return p;
@@ -409,7 +413,7 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 106u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 108u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;

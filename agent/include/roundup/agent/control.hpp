@@ -35,6 +35,25 @@ struct SwarmView {
   double d_max = 0;     ///< D_max^sf: farthest assigned pursuer to the target, m
 };
 
+/// How the sensed dynamic obstacles may move over a roll-out
+/// (control.obstacle_model; ours). The world redraws every dynamic
+/// obstacle's velocity at the ticks that are multiples of the redraw
+/// period, each component from U(v_lo, v_hi) (world.cpp): until the next
+/// redraw an obstacle keeps the velocity it is sensed with, up to the
+/// sensing error, and after it its velocity is anywhere in that box.
+struct ObstacleMotion {
+  /// s until the next redraw (0: this tick's step already uses the new
+  /// velocity); < 0: unknown, the drift model (control.obstacle_unsure).
+  double redraw_in = -1.0;
+  double v_lo = 0.0;             ///< m/s, smallest redrawn velocity component
+  double v_hi = 0.0;             ///< m/s, largest redrawn velocity component
+  double velocity_unsure = 0.0;  ///< m/s, how far a sensed velocity may be off
+};
+
+/// The obstacle motion a UAV sensing at `tick` may assume under `p`
+/// (redraw_in < 0 for obstacle_model drift).
+ObstacleMotion obstacle_motion(const Params& p, int64_t tick);
+
 struct ControlInput {
   Vec2 position{0, 0};
   double heading = 0;      ///< rad
@@ -59,6 +78,8 @@ struct ControlInput {
   /// the sharpest turn (then the fastest); the law's own command only if it
   /// turns this way too.
   int turn_commit = 0;
+  /// How the dynamic obstacles may move (default: drift).
+  ObstacleMotion obstacle_motion;
 };
 
 /// Each term separately, for tests and for the explain output.
@@ -103,6 +124,15 @@ Vec2 rotational_field(const Vec2& x, const Vec2& desired, const ObstacleView& o,
 /// Virtual walls (Cao): repulsion of the form (14) from each arena wall
 /// closer than `range`.
 Vec2 wall_repulsion(const Vec2& x, const ArenaParams& arena, double k_wall, double range);
+
+/// The surface gap the safety layer assumes at `x`, `t` seconds ahead, to
+/// the dynamic obstacle `o` (the worst the motion model allows): drift, the
+/// obstacle moved along its sensed velocity less cp.obstacle_unsure * t;
+/// redraw (in.obstacle_motion.redraw_in >= 0), the nearest position it can
+/// reach: its sensed velocity until the redraw, less velocity_unsure per
+/// second of that, then any velocity of the redraw box.
+double assumed_obstacle_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
+                            const ControlParams& cp, const UavParams& up);
 
 /// Cao (35) / Vasarhelyi's braking curve D(r, a, p): the largest speed from
 /// which the UAV can still stop within distance r.

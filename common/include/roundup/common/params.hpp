@@ -13,11 +13,13 @@ enum class ClockMode { Lockstep, Realtime };
 enum class Method { Hungarian = 0, Greedy = 1, Auction = 2 };
 enum class OnCapture { Hold, Land };
 enum class EscapeMode { Dispersed = 0, Formation = 1, Group = 2 };
+enum class ObstacleModel { Drift, Redraw };
 
 const char* to_string(ClockMode m);
 const char* to_string(Method m);
 const char* to_string(OnCapture m);
 const char* to_string(EscapeMode m);
+const char* to_string(ObstacleModel m);
 
 struct ArenaParams {
   double width = 200.0;   ///< metres
@@ -163,9 +165,23 @@ struct ControlParams {
   /// s: hovering (v = 0, where a unicycle cannot turn) must keep the margin
   /// to the dynamic obstacles this long; <= safety_horizon = no extra check
   double hover_horizon = 3.0;
-  /// m/s: a dynamic obstacle may deviate from its sensed velocity by this
-  /// much within the roll-out (they redraw their velocity every few seconds)
+  /// How the safety layer predicts a dynamic obstacle over its roll-outs
+  /// (ours). drift: along its sensed velocity, off by up to obstacle_unsure
+  /// per second. redraw: the scenario's own model of them (DESIGN.md
+  /// "Defaults"; world.cpp): the sensed velocity, off by up to
+  /// velocity_unsure per second, until the next redraw (every
+  /// obstacles.redraw_period, on the shared clock), then any velocity in
+  /// [dynamic_v_lo, dynamic_v_hi]^2. Redraw since 2026-12-19: on 6000 runs
+  /// of fresh seeds (the 6 scenarios with moving obstacles, seeds 9001-9200,
+  /// 10001-10400, 11001-11400) successes 5919 -> 5946 (64 won, 37 lost),
+  /// collision runs 18 -> 11 (docs/design-notes.md, "Obstacle model").
+  ObstacleModel obstacle_model = ObstacleModel::Redraw;
+  /// m/s, obstacle_model drift: a dynamic obstacle may deviate from its
+  /// sensed velocity by this much within the roll-out
   double obstacle_unsure = 2.0;
+  /// m/s, obstacle_model redraw: how far a sensed obstacle velocity may be
+  /// off until the next redraw (2 sigma of the default noise.velocity_sigma)
+  double velocity_unsure = 1.0;
   /// m (ours): between a static and a dynamic obstacle on opposite sides,
   /// the roll-out rates a point by half of (the two gaps - this width), so
   /// that a passage needs this much more than two margins (0 = off).

@@ -169,12 +169,17 @@ def main():
       "fresh-seed runs (mixed maps, seeds 7001-7400; 13 scenarios, seeds 8001-8100; the 6 with moving "
       "obstacles, seeds 6001-6300) from 13 collision runs to 5 (sign test p = 0.10) with 7 fewer "
       "successes, at 48 % more instructions in the one-process runner and 2-3 % fewer "
-      "lockstep ticks/s over DDS (docs/benchmarks.md). In this "
-      "study it took hungarian from 1188 to 1196 successes; the one collision run of before "
-      "(formation-dynamic seed 78) is gone, and another is left: formation-mixed seed 97, a pursuer "
-      "that hovered for more than 10 s 2 m from the north wall, a static obstacle 12 m on its other "
-      "side, hit at 53.6 s by a moving obstacle that had come within 1.2 m of it 5 s before "
-      "(docs/design-notes.md, \"Fresh seeds\" and \"Safety horizon\").")
+      "lockstep ticks/s over DDS (docs/benchmarks.md); in this study it took hungarian from 1188 to "
+      "1196 successes and 1 collision run (formation-mixed seed 97: a pursuer jammed with two others at "
+      "a target pinned on the north wall, hovering there until a moving obstacle came). The safety "
+      "layer's model of a moving obstacle then became the world's own rule (2026-12-19, "
+      "`control.obstacle_model: redraw`: the sensed velocity until the next redraw, then any velocity the "
+      "redraw may draw, instead of a doubt of 2 m/s per second): on 6000 fresh runs of the 6 scenarios "
+      "with moving obstacles (seeds 9001-9200, 10001-10400, 11001-11400) successes 5919 -> 5946 (64 "
+      "runs won, 37 lost, p = 0.01) and collision runs 18 -> 11 (0.18 %); on this study's seeds it went "
+      "the other way, 1196 -> 1192 successes (2 won, 6 lost) and 1 -> 3 collision runs, each with a "
+      "moving obstacle (docs/design-notes.md, \"Obstacle model\", \"Fresh seeds\" and \"Safety "
+      "horizon\").")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

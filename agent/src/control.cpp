@@ -36,6 +36,28 @@ double predicted_gap(const Vec2& x, const ObstacleView& o, double t, double body
   return (x - (o.position + o.velocity * t)).norm() - o.radius - body_radius;
 }
 
+// assumed_obstacle_gap, inline here: the roll-outs call it for every
+// obstacle at every step (the agents' hottest code).
+inline double assumed_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
+                          const ControlParams& cp, const UavParams& up) {
+  const ObstacleMotion& m = in.obstacle_motion;
+  if (m.redraw_in < 0) return predicted_gap(x, o, t, up.radius) - cp.obstacle_unsure * t;
+  // Redraw: the sensed velocity for t1, then tau of any velocity in the box
+  // [v_lo, v_hi]^2 (after a second redraw within t too: the box is convex,
+  // so tau1 * box + tau2 * box = (tau1 + tau2) * box). The positions it can
+  // reach form the box c1 + tau * [v_lo, v_hi]^2, whose nearest point to x
+  // is the clamp below. Reflection at the walls is not modelled (as in the
+  // drift model).
+  const double t1 = std::min(t, m.redraw_in);
+  const Vec2 c1 = o.position + o.velocity * t1;
+  Vec2 nearest = c1;
+  const double tau = t - t1;
+  if (tau > 0)
+    nearest = c1 + tau * Vec2(std::clamp((x.x() - c1.x()) / tau, m.v_lo, m.v_hi),
+                              std::clamp((x.y() - c1.y()) / tau, m.v_lo, m.v_hi));
+  return (x - nearest).norm() - o.radius - up.radius - m.velocity_unsure * t1;
+}
+
 }  // namespace
 
 ObstacleMotion obstacle_motion(const Params& p, int64_t tick) {
@@ -56,22 +78,7 @@ ObstacleMotion obstacle_motion(const Params& p, int64_t tick) {
 
 double assumed_obstacle_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
                             const ControlParams& cp, const UavParams& up) {
-  const ObstacleMotion& m = in.obstacle_motion;
-  if (m.redraw_in < 0) return predicted_gap(x, o, t, up.radius) - cp.obstacle_unsure * t;
-  // Redraw: the sensed velocity for t1, then tau of any velocity in the box
-  // [v_lo, v_hi]^2 (after a second redraw within t too: the box is convex,
-  // so tau1 * box + tau2 * box = (tau1 + tau2) * box). The positions it can
-  // reach form the box c1 + tau * [v_lo, v_hi]^2, whose nearest point to x
-  // is the clamp below. Reflection at the walls is not modelled (as in the
-  // drift model).
-  const double t1 = std::min(t, m.redraw_in);
-  const Vec2 c1 = o.position + o.velocity * t1;
-  Vec2 nearest = c1;
-  const double tau = t - t1;
-  if (tau > 0)
-    nearest = c1 + tau * Vec2(std::clamp((x.x() - c1.x()) / tau, m.v_lo, m.v_hi),
-                              std::clamp((x.y() - c1.y()) / tau, m.v_lo, m.v_hi));
-  return (x - nearest).norm() - o.radius - up.radius - m.velocity_unsure * t1;
+  return assumed_gap(in, x, o, t, cp, up);
 }
 
 namespace {
@@ -426,7 +433,7 @@ inline std::pair<double, double> obstacle_gaps(const ControlInput& in, const Vec
   Vec2 us{0, 0}, ud{0, 0};
   for (const auto& o : in.obstacles) {
     const bool moving = o.velocity.squaredNorm() > 0;
-    const double g = moving ? assumed_obstacle_gap(in, x, o, t, cp, up) : predicted_gap(x, o, t, up.radius);
+    const double g = moving ? assumed_gap(in, x, o, t, cp, up) : predicted_gap(x, o, t, up.radius);
     worst = std::min(worst, g);
     if (with_squeeze && moving && g < gd) {
       gd = g;
@@ -541,7 +548,7 @@ double hover_clearance(const ControlInput& in, const ControlParams& cp, const Ua
     if (o.velocity.squaredNorm() <= 0) continue;  // static: hovering keeps its distance
     for (int s = 1; s <= steps; ++s) {
       const double t = s * dt;
-      worst = std::min(worst, assumed_obstacle_gap(in, in.position, o, t, cp, up));
+      worst = std::min(worst, assumed_gap(in, in.position, o, t, cp, up));
     }
   }
   return worst;

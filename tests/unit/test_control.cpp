@@ -1153,7 +1153,6 @@ TEST(TurnCommitment, OffWhenTurnAfterIsZero) {
   }
 }
 
-
 // ------------------------------------------------ obstacle model (ours)
 
 // The gap the safety layer assumes to a dynamic obstacle, by hand. UAV of

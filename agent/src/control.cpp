@@ -55,24 +55,22 @@ inline double assumed_gap(const ControlInput& in, const Vec2& x, const ObstacleV
   if (tau > 0)
     nearest = c1 + tau * Vec2(std::clamp((x.x() - c1.x()) / tau, m.v_lo, m.v_hi),
                               std::clamp((x.y() - c1.y()) / tau, m.v_lo, m.v_hi));
-  return (x - nearest).norm() - o.radius - up.radius - m.velocity_unsure * t1;
+  return (x - nearest).norm() - o.radius - up.radius - cp.velocity_unsure * t1;
 }
 
 }  // namespace
 
 ObstacleMotion obstacle_motion(const Params& p, int64_t tick) {
   ObstacleMotion m;
-  if (p.control.obstacle_model != ObstacleModel::Redraw || !(p.obstacles.redraw_period > 0) || !(p.time.dt > 0))
-    return m;
-  // The world's period in ticks (world.cpp); its step from tick k draws
-  // new velocities when k is a positive multiple of it. At tick 0 nothing
-  // is redrawn, but redraw_in = 0 there only makes the model more careful.
-  const int64_t period = std::max<int64_t>(1, std::llround(p.obstacles.redraw_period / p.time.dt));
+  // The world's period in ticks; its step from tick k draws new velocities
+  // when k is a positive multiple of it. At tick 0 nothing is redrawn, but
+  // redraw_in = 0 there only makes the model more careful.
+  const int64_t period = redraw_period_ticks(p.obstacles, p.time.dt);
+  if (p.control.obstacle_model != ObstacleModel::Redraw || period <= 0) return m;
   const int64_t k = std::max<int64_t>(0, tick);
   m.redraw_in = static_cast<double>((period - k % period) % period) * p.time.dt;
   m.v_lo = p.obstacles.dynamic_v_lo;
   m.v_hi = p.obstacles.dynamic_v_hi;
-  m.velocity_unsure = p.control.velocity_unsure;
   return m;
 }
 

@@ -1,5 +1,8 @@
 #include "roundup/common/params.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace roundup {
 
 const char* to_string(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
@@ -12,6 +15,11 @@ const char* to_string(Method m) {
   return "?";
 }
 const char* to_string(OnCapture m) { return m == OnCapture::Hold ? "hold" : "land"; }
+int64_t redraw_period_ticks(const ObstacleParams& o, double dt) {
+  if (!(o.redraw_period > 0) || !(dt > 0)) return 0;
+  return std::max<int64_t>(1, std::llround(o.redraw_period / dt));
+}
+
 const char* to_string(ObstacleModel m) { return m == ObstacleModel::Drift ? "drift" : "redraw"; }
 const char* to_string(EscapeMode m) {
   switch (m) {

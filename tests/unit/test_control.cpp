@@ -1169,7 +1169,8 @@ TEST(ObstacleModel, AssumedGapsByHand) {
   EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 3.0, cp, up), 5.0, kEps);
   // redraw in 1 s, components of the new velocity in [-1, 2], sensed
   // velocity off by up to 0.5 m/s:
-  in.obstacle_motion = ObstacleMotion{1.0, -1.0, 2.0, 0.5};
+  in.obstacle_motion = ObstacleMotion{1.0, -1.0, 2.0};
+  cp.velocity_unsure = 0.5;
   // before the redraw: centre (19, 0), 19 - 6 - 0.5 x 1 = 12.5
   EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 1.0, cp, up), 12.5, kEps);
   // 3 s: (19, 0) after 1 s, then 2 s of at most -1 m/s in x: (17, 0),
@@ -1189,6 +1190,7 @@ TEST(ObstacleModel, AssumedGapsByHand) {
 TEST(ObstacleModel, RedrawTimesFollowTheWorldsPeriod) {
   Params p;  // redraw_period 2 s, dt 0.1 s: every 20 ticks
   ASSERT_EQ(p.control.obstacle_model, ObstacleModel::Redraw);
+  ASSERT_EQ(redraw_period_ticks(p.obstacles, p.time.dt), 20);  // the world's period too
   EXPECT_NEAR(obstacle_motion(p, 0).redraw_in, 0.0, kEps);
   EXPECT_NEAR(obstacle_motion(p, 1).redraw_in, 1.9, kEps);
   EXPECT_NEAR(obstacle_motion(p, 19).redraw_in, 0.1, kEps);
@@ -1197,7 +1199,6 @@ TEST(ObstacleModel, RedrawTimesFollowTheWorldsPeriod) {
   const ObstacleMotion m = obstacle_motion(p, 7);
   EXPECT_EQ(m.v_lo, p.obstacles.dynamic_v_lo);
   EXPECT_EQ(m.v_hi, p.obstacles.dynamic_v_hi);
-  EXPECT_EQ(m.velocity_unsure, p.control.velocity_unsure);
   p.control.obstacle_model = ObstacleModel::Drift;
   EXPECT_LT(obstacle_motion(p, 7).redraw_in, 0.0);
 }

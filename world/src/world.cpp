@@ -461,8 +461,7 @@ World::World(const Params& p) : p_(p), impl_(std::make_shared<Impl>(p)) {
     st.role = b.role;
     im.stats[b.id] = st;
   }
-  if (p_.obstacles.redraw_period > 0 && p_.time.dt > 0)
-    im.redraw_ticks = std::max<int64_t>(1, std::llround(p_.obstacles.redraw_period / p_.time.dt));
+  im.redraw_ticks = redraw_period_ticks(p_.obstacles, p_.time.dt);
   track_clearances();
   record_tick();
 }

@@ -47,7 +47,6 @@ struct ObstacleMotion {
   double redraw_in = -1.0;
   double v_lo = 0.0;             ///< m/s, smallest redrawn velocity component
   double v_hi = 0.0;             ///< m/s, largest redrawn velocity component
-  double velocity_unsure = 0.0;  ///< m/s, how far a sensed velocity may be off
 };
 
 /// The obstacle motion a UAV sensing at `tick` may assume under `p`
@@ -129,7 +128,7 @@ Vec2 wall_repulsion(const Vec2& x, const ArenaParams& arena, double k_wall, doub
 /// the dynamic obstacle `o` (the worst the motion model allows): drift, the
 /// obstacle moved along its sensed velocity less cp.obstacle_unsure * t;
 /// redraw (in.obstacle_motion.redraw_in >= 0), the nearest position it can
-/// reach: its sensed velocity until the redraw, less velocity_unsure per
+/// reach: its sensed velocity until the redraw, less cp.velocity_unsure per
 /// second of that, then any velocity of the redraw box.
 double assumed_obstacle_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
                             const ControlParams& cp, const UavParams& up);

@@ -251,6 +251,11 @@ struct RuntimeParams {
   double time_scale = 1.0;       ///< realtime clock: simulated seconds per wall second
 };
 
+/// The dynamic obstacles' redraw period in ticks (at least 1), or 0 when
+/// they are never redrawn. The world redraws at its positive multiples; the
+/// safety layer's redraw model (control.obstacle_model) counts on the same.
+int64_t redraw_period_ticks(const ObstacleParams& o, double dt);
+
 struct Params {
   std::string name = "unnamed";
   uint64_t seed = 1;

@@ -15,11 +15,6 @@ const char* to_string(Method m) {
   return "?";
 }
 const char* to_string(OnCapture m) { return m == OnCapture::Hold ? "hold" : "land"; }
-int64_t redraw_period_ticks(const ObstacleParams& o, double dt) {
-  if (!(o.redraw_period > 0) || !(dt > 0)) return 0;
-  return std::max<int64_t>(1, std::llround(o.redraw_period / dt));
-}
-
 const char* to_string(ObstacleModel m) { return m == ObstacleModel::Drift ? "drift" : "redraw"; }
 const char* to_string(EscapeMode m) {
   switch (m) {
@@ -28,6 +23,11 @@ const char* to_string(EscapeMode m) {
     case EscapeMode::Group: return "group";
   }
   return "unknown";
+}
+
+int64_t redraw_period_ticks(const ObstacleParams& o, double dt) {
+  if (!(o.redraw_period > 0) || !(dt > 0)) return 0;
+  return std::max<int64_t>(1, std::llround(o.redraw_period / dt));
 }
 
 }  // namespace roundup

@@ -11,7 +11,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <utility>
+#include <vector>
 
 namespace roundup::agent {
 namespace {
@@ -36,27 +38,127 @@ double predicted_gap(const Vec2& x, const ObstacleView& o, double t, double body
   return (x - (o.position + o.velocity * t)).norm() - o.radius - body_radius;
 }
 
-// assumed_obstacle_gap, inline here: the roll-outs call it for every
-// obstacle at every step (the agents' hottest code).
-inline double assumed_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
-                          const ControlParams& cp, const UavParams& up) {
+// The world's reflection of an obstacle centre at the walls, one axis
+// (world.cpp): below lo it comes back as far above it, above hi as far
+// below it, then it is clamped to [lo, hi].
+inline double fold_axis(double c, double lo, double hi) {
+  if (c < lo)
+    c = 2.0 * lo - c;
+  else if (c > hi)
+    c = 2.0 * hi - c;
+  return std::clamp(c, lo, std::max(lo, hi));
+}
+
+// The fold of the interval [a, b] (a <= b): an interval again, since the
+// fold is continuous; its ends are those of the ends' folds, or the wall
+// lines the interval crosses.
+inline std::pair<double, double> fold_interval(double a, double b, double lo, double hi) {
+  const double fa = fold_axis(a, lo, hi), fb = fold_axis(b, lo, hi);
+  double first = std::min(fa, fb), last = std::max(fa, fb);
+  if (a < lo && b > lo) first = lo;
+  if (a < hi && b > hi) last = hi;
+  return {first, last};
+}
+
+// Where the model lets a sensed obstacle's centre be t ahead: a box of
+// centres (a point for a static one, or one whose motion is drifted), the
+// centre it would have at its sensed velocity (the squeeze's direction),
+// and the doubt taken off the gap.
+struct Forecast {
+  double x0, x1, y0, y1;  // the box
+  Vec2 centre;            // position + velocity t
+  double radius;
+  double doubt;           // m
+  bool moving;
+};
+
+inline Forecast forecast(const ControlInput& in, const ObstacleView& o, double t, const ControlParams& cp) {
   const ObstacleMotion& m = in.obstacle_motion;
-  if (m.redraw_in < 0) return predicted_gap(x, o, t, up.radius) - cp.obstacle_unsure * t;
+  Forecast f;
+  f.centre = o.position + o.velocity * t;
+  f.radius = o.radius;
+  f.moving = o.velocity.squaredNorm() > 0;
+  if (!f.moving || m.redraw_in < 0) {
+    // static, or the drift model: the sensed velocity, doubted by
+    // obstacle_unsure per second for a moving one
+    f.x0 = f.x1 = f.centre.x();
+    f.y0 = f.y1 = f.centre.y();
+    f.doubt = f.moving ? cp.obstacle_unsure * t : 0.0;
+    return f;
+  }
   // Redraw: the sensed velocity for t1, then tau of any velocity in the box
   // [v_lo, v_hi]^2 (after a second redraw within t too: the box is convex,
   // so tau1 * box + tau2 * box = (tau1 + tau2) * box). The positions it can
   // reach form the box c1 + tau * [v_lo, v_hi]^2, whose nearest point to x
-  // is the clamp below. Reflection at the walls is not modelled (as in the
-  // drift model).
+  // is a clamp.
   const double t1 = std::min(t, m.redraw_in);
-  const Vec2 c1 = o.position + o.velocity * t1;
-  Vec2 nearest = c1;
   const double tau = t - t1;
-  if (tau > 0)
-    nearest = c1 + tau * Vec2(std::clamp((x.x() - c1.x()) / tau, m.v_lo, m.v_hi),
-                              std::clamp((x.y() - c1.y()) / tau, m.v_lo, m.v_hi));
-  return (x - nearest).norm() - o.radius - up.radius - cp.velocity_unsure * t1;
+  const Vec2 c1 = o.position + o.velocity * t1;
+  f.x0 = c1.x() + tau * m.v_lo;
+  f.x1 = c1.x() + tau * m.v_hi;
+  f.y0 = c1.y() + tau * m.v_lo;
+  f.y1 = c1.y() + tau * m.v_hi;
+  if (m.width > 0.0 && m.height > 0.0) {
+    // Reflection at the walls (ours, 2026-12-19), as the world folds an
+    // obstacle's centre into [r, W - r] x [r, H - r], one axis at a time:
+    // the fold of the box is the box of the folded intervals. Before the
+    // redraw the sensed centre c1 is folded (the interval of one point);
+    // the positions after it are the fold of the box of positions from the
+    // folded c1 (an obstacle that bounces and is then redrawn starts from
+    // there; that folding the box once covers what bounces within it is
+    // what the model's test checks against the world). Folding moves
+    // points by no more than their distance, so the sensing doubt stays a
+    // disc around the folded positions.
+    const double lo = o.radius, hi_x = m.width - o.radius, hi_y = m.height - o.radius;
+    if (std::min(c1.x(), f.x0) < lo || std::max(c1.x(), f.x1) > hi_x) {
+      const double cx = fold_axis(c1.x(), lo, hi_x) - c1.x();
+      std::tie(f.x0, f.x1) = fold_interval(f.x0 + cx, f.x1 + cx, lo, hi_x);
+    }
+    if (std::min(c1.y(), f.y0) < lo || std::max(c1.y(), f.y1) > hi_y) {
+      const double cy = fold_axis(c1.y(), lo, hi_y) - c1.y();
+      std::tie(f.y0, f.y1) = fold_interval(f.y0 + cy, f.y1 + cy, lo, hi_y);
+    }
+  }
+  f.doubt = cp.velocity_unsure * t1;
+  return f;
 }
+
+// The gap at x to a forecast obstacle: to the nearest centre it allows,
+// less the radii and the doubt.
+inline double forecast_gap(const Forecast& f, const Vec2& x, double body_radius) {
+  const Vec2 nearest(std::clamp(x.x(), f.x0, f.x1), std::clamp(x.y(), f.y0, f.y1));
+  return (x - nearest).norm() - f.radius - body_radius - f.doubt;
+}
+
+// The roll-outs' and hovering's steps of 0.1 s.
+inline int rollout_steps(const ControlParams& cp) {
+  return std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / 0.1)));
+}
+inline int hover_steps(const ControlParams& cp) {
+  return std::max(1, static_cast<int>(std::ceil(cp.hover_horizon / 0.1)));
+}
+
+// The forecasts of every sensed obstacle at the roll-outs' steps, t = s x
+// 0.1 s for s = 0..steps: the same for every command a tick rates, so
+// safety_filter works them out once (its roll-outs ask for tens of
+// thousands of obstacle gaps per UAV and tick).
+class Forecasts {
+ public:
+  static constexpr double kDt = 0.1;
+  Forecasts(const ControlInput& in, const ControlParams& cp, int steps)
+      : n_(in.obstacles.size()) {
+    all_.reserve(n_ * (steps + 1));
+    for (int s = 0; s <= steps; ++s)
+      for (const auto& o : in.obstacles) all_.push_back(forecast(in, o, s * kDt, cp));
+  }
+  /// The forecasts at step s (0 <= s <= steps), one per obstacle.
+  const Forecast* at(int s) const { return all_.data() + static_cast<std::size_t>(s) * n_; }
+  std::size_t size() const { return n_; }
+
+ private:
+  std::size_t n_;
+  std::vector<Forecast> all_;
+};
 
 }  // namespace
 
@@ -71,12 +173,14 @@ ObstacleMotion obstacle_motion(const Params& p, int64_t tick) {
   m.redraw_in = static_cast<double>((period - k % period) % period) * p.time.dt;
   m.v_lo = p.obstacles.dynamic_v_lo;
   m.v_hi = p.obstacles.dynamic_v_hi;
+  m.width = p.arena.width;
+  m.height = p.arena.height;
   return m;
 }
 
 double assumed_obstacle_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
                             const ControlParams& cp, const UavParams& up) {
-  return assumed_gap(in, x, o, t, cp, up);
+  return forecast_gap(forecast(in, o, t, cp), x, up.radius);
 }
 
 namespace {
@@ -425,20 +529,20 @@ namespace {
 // bound that grows with the look-ahead time.
 // Returns (the smallest obstacle gap at x, t ahead; the squeeze rating
 // there, +inf when not squeezed or `with_squeeze` is false).
-inline std::pair<double, double> obstacle_gaps(const ControlInput& in, const Vec2& x, double t, bool with_squeeze,
+inline std::pair<double, double> obstacle_gaps(const Forecasts& fc, int step, const Vec2& x, bool with_squeeze,
                                                const ControlParams& cp, const UavParams& up) {
   double worst = INFINITY, gs = INFINITY, gd = INFINITY;
   Vec2 us{0, 0}, ud{0, 0};
-  for (const auto& o : in.obstacles) {
-    const bool moving = o.velocity.squaredNorm() > 0;
-    const double g = moving ? assumed_gap(in, x, o, t, cp, up) : predicted_gap(x, o, t, up.radius);
+  const Forecast* f = fc.at(step);
+  for (std::size_t i = 0; i < fc.size(); ++i) {
+    const double g = forecast_gap(f[i], x, up.radius);
     worst = std::min(worst, g);
-    if (with_squeeze && moving && g < gd) {
+    if (with_squeeze && f[i].moving && g < gd) {
       gd = g;
-      ud = o.position + o.velocity * t - x;
-    } else if (with_squeeze && !moving && g < gs) {
+      ud = f[i].centre - x;
+    } else if (with_squeeze && !f[i].moving && g < gs) {
       gs = g;
-      us = o.position - x;
+      us = f[i].centre - x;
     }
   }
   const bool squeezed = std::isfinite(gs) && std::isfinite(gd) && us.dot(ud) < 0;
@@ -449,8 +553,8 @@ inline std::pair<double, double> obstacle_gaps(const ControlInput& in, const Vec
 // own position is already squeezed below the margin (see obstacle_gaps).
 // It depends on the position and the obstacles only, so safety_filter
 // works it out once for all of its roll-outs.
-bool squeeze_rated(const ControlInput& in, const ControlParams& cp, const UavParams& up) {
-  return cp.squeeze_width > 0 && obstacle_gaps(in, in.position, 0.0, true, cp, up).second >= cp.safety_margin;
+bool squeeze_rated(const ControlInput& in, const Forecasts& fc, const ControlParams& cp, const UavParams& up) {
+  return cp.squeeze_width > 0 && obstacle_gaps(fc, 0, in.position, true, cp, up).second >= cp.safety_margin;
 }
 
 // Smallest clearance (m, beyond the bodies' radii) along a constant
@@ -466,11 +570,11 @@ bool squeeze_rated(const ControlInput& in, const ControlParams& cp, const UavPar
 // the result is, for each, exactly the plain roll-out's.
 // `squeeze_on`: rate the squeeze (squeeze_rated).
 template <std::size_t N>
-std::array<double, N> rollout_clearances(const ControlInput& in, double v, double omega, const ControlParams& cp,
-                                         const UavParams& up, const ArenaParams& arena,
+std::array<double, N> rollout_clearances(const ControlInput& in, const Forecasts& fc, double v, double omega,
+                                         const ControlParams& cp, const UavParams& up, const ArenaParams& arena,
                                          const std::array<double, N>& turn_times, bool squeeze_on) {
   const double dt = 0.1;
-  const int steps = std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / dt)));
+  const int steps = rollout_steps(cp);
   struct Branch {
     Vec2 x;
     double th;
@@ -483,8 +587,8 @@ std::array<double, N> rollout_clearances(const ControlInput& in, double v, doubl
     b.x = in.position;
     b.th = in.heading;
   }
-  const auto nearest = [&](const Vec2& x, double t) {
-    const auto [obstacles, squeeze] = obstacle_gaps(in, x, t, squeeze_on, cp, up);
+  const auto nearest = [&](const Vec2& x, int s, double t) {
+    const auto [obstacles, squeeze] = obstacle_gaps(fc, s, x, squeeze_on, cp, up);
     double worst = std::min(obstacles, squeeze);
     for (const auto& n : in.uavs)
       worst = std::min(worst, (x - (n.position + n.velocity * t)).norm() - 2.0 * up.radius - kUnsureSpeed * t);
@@ -520,7 +624,7 @@ std::array<double, N> rollout_clearances(const ControlInput& in, double v, doubl
       std::size_t same = i;
       for (std::size_t j = 0; j < i && same == i; ++j)
         if (br[j].x.x() == b.x.x() && br[j].x.y() == b.x.y()) same = j;
-      step_min[i] = same < i ? step_min[same] : nearest(b.x, t);
+      step_min[i] = same < i ? step_min[same] : nearest(b.x, s, t);
       b.worst = std::min(b.worst, step_min[i]);
     }
   }
@@ -529,25 +633,22 @@ std::array<double, N> rollout_clearances(const ControlInput& in, double v, doubl
   return out;
 }
 
-double rollout_clearance(const ControlInput& in, double v, double omega, const ControlParams& cp,
+double rollout_clearance(const ControlInput& in, const Forecasts& fc, double v, double omega, const ControlParams& cp,
                          const UavParams& up, const ArenaParams& arena, bool squeeze_on) {
-  return rollout_clearances<1>(in, v, omega, cp, up, arena, {INFINITY}, squeeze_on)[0];
+  return rollout_clearances<1>(in, fc, v, omega, cp, up, arena, {INFINITY}, squeeze_on)[0];
 }
 
 // A hovering unicycle cannot turn (|omega| <= v / r_min): once a moving
 // obstacle comes so close that both of its turning circles cross the
 // obstacle's path, it can only wait to be hit. So hovering must stay clear of
 // the dynamic obstacles for longer than the roll-out: `hover_horizon`.
-double hover_clearance(const ControlInput& in, const ControlParams& cp, const UavParams& up) {
-  const double dt = 0.1;
-  const int steps = std::max(1, static_cast<int>(std::ceil(cp.hover_horizon / dt)));
+double hover_clearance(const ControlInput& in, const Forecasts& fc, const ControlParams& cp, const UavParams& up) {
+  const int steps = hover_steps(cp);
   double worst = INFINITY;
-  for (const auto& o : in.obstacles) {
-    if (o.velocity.squaredNorm() <= 0) continue;  // static: hovering keeps its distance
-    for (int s = 1; s <= steps; ++s) {
-      const double t = s * dt;
-      worst = std::min(worst, assumed_gap(in, in.position, o, t, cp, up));
-    }
+  for (int s = 1; s <= steps; ++s) {
+    const Forecast* f = fc.at(s);
+    for (std::size_t i = 0; i < fc.size(); ++i)  // static ones: hovering keeps its distance
+      if (f[i].moving) worst = std::min(worst, forecast_gap(f[i], in.position, up.radius));
   }
   return worst;
 }
@@ -695,7 +796,8 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   constexpr double kSlackTol = -1e-9;
   const double turn_floor = 0.25 * cp.safety_margin;
   const double turn_clear_now = turn_clearance(in, in.position, in.heading, up);
-  const bool squeeze_on = squeeze_rated(in, cp, up);
+  const Forecasts fc(in, cp, std::max(rollout_steps(cp), hover_steps(cp)));
+  const bool squeeze_on = squeeze_rated(in, fc, cp, up);
   const bool turnable_now = turn_clear_now >= turn_floor;
   // The pin test of the loop below: a step pins the UAV when, after it, the
   // better turning circle keeps less than pin_floor from the static
@@ -724,8 +826,8 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
   // `rolled`: the constant-turn roll-out's clearance, when already known.
   const auto clearance = [&](double v, double w, double rolled = NAN) {
     if (v <= 0.0 && !std::isnan(hover_clear)) return hover_clear;
-    double c = std::isnan(rolled) ? rollout_clearance(in, v, w, cp, up, arena, squeeze_on) : rolled;
-    if (v <= 0.0 && cp.hover_horizon > cp.safety_horizon) c = std::min(c, hover_clearance(in, cp, up));
+    double c = std::isnan(rolled) ? rollout_clearance(in, fc, v, w, cp, up, arena, squeeze_on) : rolled;
+    if (v <= 0.0 && cp.hover_horizon > cp.safety_horizon) c = std::min(c, hover_clearance(in, fc, cp, up));
     // A step into a pose from which it could never turn round ranks below
     // every command of the first two tiers. Note: a turning command is then
     // rated by the best of its continuations (below), which do not carry
@@ -807,7 +909,7 @@ UnicycleCommand safety_filter(const ControlInput& in, const UnicycleCommand& cmd
       double clear;
       if (iw != 0 && v > 0.0) {
         const std::array<double, 3> r =
-            rollout_clearances<3>(in, v, w, cp, up, arena, {INFINITY, 0.5, 1.0}, squeeze_on);
+            rollout_clearances<3>(in, fc, v, w, cp, up, arena, {INFINITY, 0.5, 1.0}, squeeze_on);
         clear = clearance(v, w, r[0]);
         for (std::size_t i = 1; i < 3; ++i) clear = std::max(clear, r[i]);
       } else {

@@ -1204,13 +1204,16 @@ TEST(ObstacleModel, RedrawTimesFollowTheWorldsPeriod) {
 }
 
 // The model against the world itself: from every tick of 40 s of 20 moving
-// obstacles (sensed without noise, so velocity_unsure 0), every position an
-// obstacle takes over the next 3 s is one the model allows (distance 0 to
-// the set it can reach). Obstacles near a wall are left out: their
-// reflection is not modelled. One tick late on the redraw, the model misses
-// some.
+// obstacles in a small arena, where they often bounce at the walls (sensed
+// without noise, so velocity_unsure 0), every position an obstacle takes over
+// the next 3 s is one the model allows (distance 0 to the set it can reach).
+// One tick late on the redraw, or without the walls, the model misses some.
 TEST(ObstacleModel, TheWorldsObstaclesStayWhereTheRedrawModelAllows) {
   Params p;
+  p.arena.width = 100.0;
+  p.arena.height = 100.0;
+  p.start.min = 5.0;  // obstacles are placed in the start box
+  p.start.max = 95.0;
   p.uav.count = 0;
   p.target.count = 0;
   p.obstacles.static_count = 0;
@@ -1227,30 +1230,76 @@ TEST(ObstacleModel, TheWorldsObstaclesStayWhereTheRedrawModelAllows) {
   const ControlParams cp = p.control;
   UavParams point;
   point.radius = 0.0;
-  int checked = 0, missed_late = 0;
+  int checked = 0, missed_late = 0, missed_without_walls = 0;
   for (int k = 0; k + ahead < static_cast<int>(ticks.size()); ++k) {
     ControlInput in;
     in.obstacle_motion = obstacle_motion(p, k);
+    ASSERT_EQ(in.obstacle_motion.width, p.arena.width);
+    ASSERT_EQ(in.obstacle_motion.height, p.arena.height);
     ControlInput late = in;
     late.obstacle_motion.redraw_in += p.time.dt;
+    ControlInput no_walls = in;
+    no_walls.obstacle_motion.width = no_walls.obstacle_motion.height = 0.0;
     for (std::size_t i = 0; i < ticks[k].size(); ++i) {
       const world::Obstacle& o = ticks[k][i];
-      const double reach = o.radius + 3.0 * 2.0 * std::sqrt(2.0);  // 3 s at up to |(2, 2)| m/s
-      if (o.position.x() < reach || o.position.y() < reach || o.position.x() > p.arena.width - reach ||
-          o.position.y() > p.arena.height - reach)
-        continue;
-      const ObstacleView view{o.position, o.velocity, 0.0};
+      const ObstacleView view{o.position, o.velocity, o.radius};
       for (int s = 1; s <= ahead; ++s) {
         const Vec2 x = ticks[k + s][i].position;
-        ASSERT_LE(assumed_obstacle_gap(in, x, view, s * p.time.dt, cp, point), 1e-9)
+        // the obstacle's centre itself lies in the set: a gap of at most -radius
+        ASSERT_LE(assumed_obstacle_gap(in, x, view, s * p.time.dt, cp, point), -o.radius + 1e-9)
             << "obstacle " << i << " from tick " << k << ", " << s << " ticks ahead";
         ++checked;
-        if (assumed_obstacle_gap(late, x, view, s * p.time.dt, cp, point) > 1e-6) ++missed_late;
+        if (assumed_obstacle_gap(late, x, view, s * p.time.dt, cp, point) > -o.radius + 1e-6) ++missed_late;
+        if (assumed_obstacle_gap(no_walls, x, view, s * p.time.dt, cp, point) > -o.radius + 1e-6)
+          ++missed_without_walls;
       }
     }
   }
-  EXPECT_GT(checked, 100000);
+  EXPECT_EQ(checked, static_cast<int>(ticks.size() - ahead) * 20 * ahead);
   EXPECT_GT(missed_late, 0);
+  EXPECT_GT(missed_without_walls, 0);
+}
+
+// Reflection by hand: an obstacle of radius 5 at (50, 90) in a 100 x 100
+// arena, whose centre the world keeps below the line y = 95 (the north wall
+// less its radius), redrawn now. After 6 s at -1 to 2 m/s per axis its
+// centre could be anywhere in y in [84, 102] without the wall; the world
+// folds the part past 95 back, to [88, 95]. A UAV at (50, 99) is inside the
+// unfolded box, but 4 m from the folded one.
+TEST(ObstacleModel, ReflectsAtTheWallsAsTheWorldDoes) {
+  ControlParams cp;
+  cp.velocity_unsure = 0.0;
+  UavParams point;
+  point.radius = 0.0;
+  ControlInput in;
+  in.obstacle_motion = ObstacleMotion{0.0, -1.0, 2.0, 100.0, 100.0};
+  const ObstacleView o{Vec2(50, 90), Vec2(1, 1), 5.0};  // moving; redrawn now, so its velocity does not count
+  // walls modelled: nearest reachable centre (50, 95), gap 4 - 5
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(50, 99), o, 6.0, cp, point), 4.0 - 5.0, kEps);
+  // a UAV at (50, 80), 10 m south of the start: straight south at -1 m/s the
+  // box reaches y = 84 (4 m away); no fold gets closer
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(50, 80), o, 6.0, cp, point), 4.0 - 5.0, kEps);
+  // the fold is what matters for points the box reaches only past the wall:
+  // sensed at (50, 93) moving north at 2 m/s, redraw in 2 s: after 2 s the
+  // world has it at 97 -> folded to 2 x 95 - 97 = 93, moving south. A UAV at
+  // (50, 93) is then hit (gap -5), which the unfolded centre (50, 97) would
+  // put 4 m away.
+  in.obstacle_motion.redraw_in = 2.0;
+  const ObstacleView up_north{Vec2(50, 93), Vec2(0, 2), 5.0};
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(50, 93), up_north, 2.0, cp, point), -5.0, kEps);
+  ControlInput no_walls = in;
+  no_walls.obstacle_motion.width = no_walls.obstacle_motion.height = 0.0;
+  EXPECT_NEAR(assumed_obstacle_gap(no_walls, Vec2(50, 93), up_north, 2.0, cp, point), 4.0 - 5.0, kEps);
+  // one mirror image, not the box past the east wall: an obstacle at
+  // (90, 50) redrawn now, after 6 s its unfolded box is x in [84, 102]; a
+  // UAV at (99, 50) meets its folded positions (up to x = 95) 4 m short
+  const ObstacleView east{Vec2(90, 50), Vec2(1, 1), 5.0};
+  in.obstacle_motion.redraw_in = 0.0;
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(99, 50), east, 6.0, cp, point), 4.0 - 5.0, kEps);
+  // in the corner both walls fold: (90, 90) into the box [84, 95]^2, and a
+  // UAV at (99, 99) is sqrt(4^2 + 4^2) from its corner (95, 95)
+  const ObstacleView corner{Vec2(90, 90), Vec2(1, 1), 5.0};
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(99, 99), corner, 6.0, cp, point), std::sqrt(32.0) - 5.0, kEps);
 }
 
 }  // namespace

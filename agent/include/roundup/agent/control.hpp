@@ -40,13 +40,17 @@ struct SwarmView {
 /// obstacle's velocity at the ticks that are multiples of the redraw
 /// period, each component from U(v_lo, v_hi) (world.cpp): until the next
 /// redraw an obstacle keeps the velocity it is sensed with, up to the
-/// sensing error, and after it its velocity is anywhere in that box.
+/// sensing error, and after it its velocity is anywhere in that box. Like
+/// the world, the model reflects an obstacle at the walls of a
+/// width x height arena (0 x 0: no walls modelled).
 struct ObstacleMotion {
   /// s until the next redraw (0: this tick's step already uses the new
   /// velocity); < 0: unknown, the drift model (control.obstacle_unsure).
   double redraw_in = -1.0;
   double v_lo = 0.0;             ///< m/s, smallest redrawn velocity component
   double v_hi = 0.0;             ///< m/s, largest redrawn velocity component
+  double width = 0.0;            ///< m, arena the obstacles bounce in (0: no walls)
+  double height = 0.0;           ///< m
 };
 
 /// The obstacle motion a UAV sensing at `tick` may assume under `p`
@@ -129,7 +133,9 @@ Vec2 wall_repulsion(const Vec2& x, const ArenaParams& arena, double k_wall, doub
 /// obstacle moved along its sensed velocity less cp.obstacle_unsure * t;
 /// redraw (in.obstacle_motion.redraw_in >= 0), the nearest position it can
 /// reach: its sensed velocity until the redraw, less cp.velocity_unsure per
-/// second of that, then any velocity of the redraw box.
+/// second of that, then any velocity of the redraw box, reflected at the
+/// walls as the world reflects it. An obstacle sensed with zero velocity is
+/// a static one: the plain gap.
 double assumed_obstacle_gap(const ControlInput& in, const Vec2& x, const ObstacleView& o, double t,
                             const ControlParams& cp, const UavParams& up);
 

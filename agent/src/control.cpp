@@ -165,12 +165,16 @@ class Forecasts {
 ObstacleMotion obstacle_motion(const Params& p, int64_t tick) {
   ObstacleMotion m;
   // The world's period in ticks; its step from tick k draws new velocities
-  // when k is a positive multiple of it. At tick 0 nothing is redrawn, but
-  // redraw_in = 0 there only makes the model more careful.
+  // when k is a positive multiple of it, so at tick 0 the first redraw is a
+  // whole period away (until 2026-12-19 the model took it as now, which
+  // rated hovering at the start by any velocity of the box from the first
+  // step, and from tick 1 by the sensed one: start turns that changed
+  // their mind after one tick).
   const int64_t period = redraw_period_ticks(p.obstacles, p.time.dt);
   if (p.control.obstacle_model != ObstacleModel::Redraw || period <= 0) return m;
   const int64_t k = std::max<int64_t>(0, tick);
-  m.redraw_in = static_cast<double>((period - k % period) % period) * p.time.dt;
+  const int64_t ticks_to_redraw = k == 0 ? period : (period - k % period) % period;
+  m.redraw_in = static_cast<double>(ticks_to_redraw) * p.time.dt;
   m.v_lo = p.obstacles.dynamic_v_lo;
   m.v_hi = p.obstacles.dynamic_v_hi;
   m.width = p.arena.width;

@@ -1191,7 +1191,8 @@ TEST(ObstacleModel, RedrawTimesFollowTheWorldsPeriod) {
   Params p;  // redraw_period 2 s, dt 0.1 s: every 20 ticks
   ASSERT_EQ(p.control.obstacle_model, ObstacleModel::Redraw);
   ASSERT_EQ(redraw_period_ticks(p.obstacles, p.time.dt), 20);  // the world's period too
-  EXPECT_NEAR(obstacle_motion(p, 0).redraw_in, 0.0, kEps);
+  // the world's first redraw is at its step from tick 20, not from tick 0
+  EXPECT_NEAR(obstacle_motion(p, 0).redraw_in, 2.0, kEps);
   EXPECT_NEAR(obstacle_motion(p, 1).redraw_in, 1.9, kEps);
   EXPECT_NEAR(obstacle_motion(p, 19).redraw_in, 0.1, kEps);
   EXPECT_NEAR(obstacle_motion(p, 20).redraw_in, 0.0, kEps);

@@ -230,12 +230,19 @@ SensorFrame AgentCore::filter_own_position(const SensorFrame& raw) {
   // detections share the fix's error, so they are moved by the same offset:
   // relative geometry stays exact, absolute noise drops by about
   // sqrt(alpha / (2 - alpha)).
+  // The dead reckoning moves as the world does (integrate_unicycle,
+  // clamp_into_arena in world.cpp): along the heading the command was given
+  // at, not the new one (which has turned by omega dt since), and no
+  // further than the walls, which stop a UAV that presses into them.
   const double alpha = p_.noise.own_filter_gain;
   if (!own_estimate_ || alpha >= 1.0) {
     own_estimate_ = raw.position;
   } else {
-    const Vec2 predicted =
-        *own_estimate_ + last_v_ * p_.time.dt * Vec2(std::cos(raw.heading), std::sin(raw.heading));
+    Vec2 predicted =
+        *own_estimate_ + last_v_ * p_.time.dt * Vec2(std::cos(last_heading_), std::sin(last_heading_));
+    const double r = p_.uav.radius;
+    predicted = Vec2(std::clamp(predicted.x(), r, std::max(r, p_.arena.width - r)),
+                     std::clamp(predicted.y(), r, std::max(r, p_.arena.height - r)));
     own_estimate_ = predicted + alpha * (raw.position - predicted);
   }
   const Vec2 offset = *own_estimate_ - raw.position;
@@ -390,6 +397,7 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   turn_.after(cmd, desired_speed, p_.control);
   out.command = Command{id_, k, cmd.v, cmd.omega};
   last_v_ = cmd.v;
+  last_heading_ = in.frame.heading;
 
   // 5. What it perceives itself, and its claim.
   out.perception.uav_id = id_;

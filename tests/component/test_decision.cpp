@@ -28,6 +28,9 @@ Params params(int n_uavs, int n_targets, Method method = Method::Hungarian) {
   p.obstacles.static_count = 0;
   p.obstacles.dynamic_count = 0;
   p.method = method;
+  // The frames here are scripted, and most do not follow the commands: the
+  // raw fix, not a dead reckoning of commands the script ignores.
+  p.noise.own_filter_gain = 1.0;
   return p;
 }
 
@@ -431,6 +434,51 @@ TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
   EXPECT_GT(v_last, p.control.v_turn_min);
   EXPECT_NEAR((x - centre).norm(), p.allocation.search_radius, 10.0)
       << "at (" << x.x() << ", " << x.y() << ")";
+}
+
+// The own-position filter (noise.own_filter_gain, ours): fed fixes off by
+// N(0, sigma) per axis, a pursuer flying the search ring (turning all the
+// while) reports its position (its perception's) closer to the truth than
+// the fixes are, by about sqrt(alpha / (2 - alpha)) = 0.42 for alpha 0.3.
+// Its dead reckoning between fixes moves as the world does (along the
+// heading the command was given at): with exact fixes it is exact too.
+double own_position_rms(double gain, double sigma, double* raw_rms) {
+  Params p = params(3, 1);
+  p.allocation.search_cell = 0;  // the ring: it turns all the time
+  p.noise.own_filter_gain = gain;
+  AgentCore c(2, p);
+  Rng rng(7, 1);
+  const Vec2 centre(p.arena.width / 2, p.arena.height / 2);
+  Vec2 x = centre + Vec2(5, 0);
+  double h = 0.0, sum = 0.0, sum_raw = 0.0;
+  int n = 0;
+  DecisionInput in;
+  in.live_ids = live(3, 1);
+  for (int64_t k = 0; k < 600; ++k) {
+    const Vec2 fix = x + Vec2(rng.normal(0.0, sigma), rng.normal(0.0, sigma));
+    in.frame = frame(2, k, fix, h);
+    const DecisionOutput o = c.step(in);
+    if (k >= 100) {  // after the filter has settled
+      sum += (o.perception.position - x).squaredNorm();
+      sum_raw += (fix - x).squaredNorm();
+      ++n;
+    }
+    advance(x, h, o.command, p.time.dt);
+  }
+  *raw_rms = std::sqrt(sum_raw / n);
+  return std::sqrt(sum / n);
+}
+
+TEST(DecisionOwnPosition, TheFilterNarrowsTheFixWhileTurning) {
+  double raw = 0.0;
+  const double filtered = own_position_rms(0.3, 1.0, &raw);
+  EXPECT_NEAR(raw, std::sqrt(2.0), 0.15);
+  EXPECT_LT(filtered, 0.5 * raw) << "filtered " << filtered << " m, raw " << raw << " m";
+  double raw1 = 0.0;
+  const double unfiltered = own_position_rms(1.0, 1.0, &raw1);
+  EXPECT_NEAR(unfiltered, raw1, 1e-12);  // gain 1: the raw fix
+  double raw0 = 0.0;
+  EXPECT_LT(own_position_rms(0.3, 0.0, &raw0), 1e-9);  // exact fixes, exact dead reckoning
 }
 
 // A live target that nobody senses: k pursuers beyond those the known

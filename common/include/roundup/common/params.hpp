@@ -109,8 +109,9 @@ struct NoiseParams {
   double relative_sigma = 0.2;     ///< m, each detection's error relative to the sensing UAV
   double velocity_sigma = 0.5;     ///< m/s, sensed velocities
   /// Mission UAVs filter their own position fix: estimate += gain *
-  /// (fix - dead-reckoned estimate); 1 = use the raw fix.
-  double own_filter_gain = 1.0;
+  /// (fix - dead-reckoned estimate); 1 = use the raw fix. 0.3 narrows a
+  /// 1 m fix to about 0.4 m (docs/design-notes.md "World and sensors").
+  double own_filter_gain = 0.3;
 };
 
 /// Mission-UAV control law (section 3.1 of the main paper, Chang, Cao).

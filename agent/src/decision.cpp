@@ -233,18 +233,28 @@ SensorFrame AgentCore::filter_own_position(const SensorFrame& raw) {
   // The dead reckoning moves as the world does (integrate_unicycle,
   // clamp_into_arena in world.cpp): along the heading the command was given
   // at, not the new one (which has turned by omega dt since), and no
-  // further than the walls, which stop a UAV that presses into them.
+  // further than the walls, which stop a UAV that presses into them. Over
+  // frames it missed (real time over DDS) the world held that command, one
+  // step per tick; after more than kMaxDeadReckoning ticks, or a frame that
+  // is not newer, it starts again from the fix.
+  constexpr int64_t kMaxDeadReckoning = 10;
   const double alpha = p_.noise.own_filter_gain;
-  if (!own_estimate_ || alpha >= 1.0) {
+  const int64_t ticks = own_estimate_ ? raw.tick - estimate_tick_ : 0;
+  if (alpha >= 1.0 || ticks < 1 || ticks > kMaxDeadReckoning) {
     own_estimate_ = raw.position;
   } else {
-    Vec2 predicted =
-        *own_estimate_ + last_v_ * p_.time.dt * Vec2(std::cos(last_heading_), std::sin(last_heading_));
+    Vec2 predicted = *own_estimate_;
+    double heading = last_heading_;
     const double r = p_.uav.radius;
-    predicted = Vec2(std::clamp(predicted.x(), r, std::max(r, p_.arena.width - r)),
-                     std::clamp(predicted.y(), r, std::max(r, p_.arena.height - r)));
+    for (int64_t i = 0; i < ticks; ++i) {
+      predicted += last_v_ * p_.time.dt * Vec2(std::cos(heading), std::sin(heading));
+      predicted = Vec2(std::clamp(predicted.x(), r, std::max(r, p_.arena.width - r)),
+                       std::clamp(predicted.y(), r, std::max(r, p_.arena.height - r)));
+      heading += last_omega_ * p_.time.dt;
+    }
     own_estimate_ = predicted + alpha * (raw.position - predicted);
   }
+  estimate_tick_ = raw.tick;
   const Vec2 offset = *own_estimate_ - raw.position;
   SensorFrame f = raw;
   f.position += offset;
@@ -397,6 +407,7 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   turn_.after(cmd, desired_speed, p_.control);
   out.command = Command{id_, k, cmd.v, cmd.omega};
   last_v_ = cmd.v;
+  last_omega_ = cmd.omega;
   last_heading_ = in.frame.heading;
 
   // 5. What it perceives itself, and its claim.

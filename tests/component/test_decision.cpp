@@ -441,8 +441,9 @@ TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
 // while) reports its position (its perception's) closer to the truth than
 // the fixes are, by about sqrt(alpha / (2 - alpha)) = 0.42 for alpha 0.3.
 // Its dead reckoning between fixes moves as the world does (along the
-// heading the command was given at): with exact fixes it is exact too.
-double own_position_rms(double gain, double sigma, double* raw_rms) {
+// heading the command was given at, over every tick since the last frame
+// it got): with exact fixes it is exact too.
+double own_position_rms(double gain, double sigma, double* raw_rms, int every = 1) {
   Params p = params(3, 1);
   p.allocation.search_cell = 0;  // the ring: it turns all the time
   p.noise.own_filter_gain = gain;
@@ -454,16 +455,20 @@ double own_position_rms(double gain, double sigma, double* raw_rms) {
   int n = 0;
   DecisionInput in;
   in.live_ids = live(3, 1);
+  Command held{2, 0, 0.0, 0.0};
   for (int64_t k = 0; k < 600; ++k) {
-    const Vec2 fix = x + Vec2(rng.normal(0.0, sigma), rng.normal(0.0, sigma));
-    in.frame = frame(2, k, fix, h);
-    const DecisionOutput o = c.step(in);
-    if (k >= 100) {  // after the filter has settled
-      sum += (o.perception.position - x).squaredNorm();
-      sum_raw += (fix - x).squaredNorm();
-      ++n;
+    if (k % every == 0) {  // the frames it gets; the world holds its command in between
+      const Vec2 fix = x + Vec2(rng.normal(0.0, sigma), rng.normal(0.0, sigma));
+      in.frame = frame(2, k, fix, h);
+      const DecisionOutput o = c.step(in);
+      if (k >= 100) {  // after the filter has settled
+        sum += (o.perception.position - x).squaredNorm();
+        sum_raw += (fix - x).squaredNorm();
+        ++n;
+      }
+      held = o.command;
     }
-    advance(x, h, o.command, p.time.dt);
+    advance(x, h, held, p.time.dt);
   }
   *raw_rms = std::sqrt(sum_raw / n);
   return std::sqrt(sum / n);
@@ -479,6 +484,9 @@ TEST(DecisionOwnPosition, TheFilterNarrowsTheFixWhileTurning) {
   EXPECT_NEAR(unfiltered, raw1, 1e-12);  // gain 1: the raw fix
   double raw0 = 0.0;
   EXPECT_LT(own_position_rms(0.3, 0.0, &raw0), 1e-9);  // exact fixes, exact dead reckoning
+  // every third frame only (real time over DDS may skip some): the dead
+  // reckoning holds the command over the ticks in between, as the world does
+  EXPECT_LT(own_position_rms(0.3, 0.0, &raw0, 3), 1e-9);
 }
 
 // A live target that nobody senses: k pursuers beyond those the known

@@ -84,7 +84,9 @@ class AgentCore {
   std::deque<Vec2> desired_history_;  // for the optional Bezier smoothing
   std::optional<Vec2> own_estimate_;  // filtered own position
   double last_v_ = 0.0;               // m/s, its last commanded speed
+  double last_omega_ = 0.0;           // rad/s, and turn rate
   double last_heading_ = 0.0;         // rad, its heading when it gave that command
+  int64_t estimate_tick_ = 0;         // the tick of own_estimate_
   TurnCommitment turn_;               // the long way round after hovering (control.turn_after)
   allocator::AuctionBidder bidder_;   // method auction
   std::optional<allocator::Allocation> last_held_;  // auction: the last allocation in which it held a slot

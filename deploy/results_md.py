@@ -106,10 +106,18 @@ def main():
     bad = [(s, k, n, collided(s)) for s, k, n in
            ((s, *rate([r for r in h if r["scenario"] == s])[:2]) for s in dict.fromkeys(r["scenario"] for r in h))
            if k < 0.95 * n or collided(s) > 0]
-    w(f"- Our own bar is higher than the paper's: >= 95 % in every scenario with zero collisions. It is met in "
-      f"{12 - len(bad)} of 12 scenarios; not in " +
-      ", ".join(f"{s} ({100 * k / n:.0f} %" + (f", {c} run{'s' if c > 1 else ''} with a collision)" if c else ")") for s, k, n, c in bad) +
-      ".")
+    scenarios = list(dict.fromkeys(r["scenario"] for r in h))
+    bar = "- Our own bar is higher than the paper's: >= 95 % in every scenario with zero collisions."
+    if bad:
+        w(f"{bar} It is met in {len(scenarios) - len(bad)} of {len(scenarios)} scenarios; not in " +
+          ", ".join(f"{s} ({100 * k / n:.0f} %" + (f", {c} run{'s' if c > 1 else ''} with a collision)" if c else ")")
+                    for s, k, n, c in bad) + ".")
+    else:
+        per = {s: rate([r for r in h if r["scenario"] == s])[:2] for s in scenarios}
+        lowest = min(scenarios, key=lambda s: per[s][0] / per[s][1])
+        w(f"{bar} On these seeds it is met in all {len(scenarios)} scenarios (the lowest: {lowest}, "
+          f"{100 * per[lowest][0] / per[lowest][1]:.0f} %); on fresh seeds a few runs in a thousand still end in "
+          "a collision (see below).")
     sm = collections.defaultdict(list)
     for r in smooth_rows:
         sm[(r["variant"], r["method"])].append(r)
@@ -178,8 +186,14 @@ def main():
       "with moving obstacles (seeds 9001-9200, 10001-10400, 11001-11400) successes 5919 -> 5946 (64 "
       "runs won, 37 lost, p = 0.01) and collision runs 18 -> 11 (0.18 %); on this study's seeds it went "
       "the other way, 1196 -> 1192 successes (2 won, 6 lost) and 1 -> 3 collision runs, each with a "
-      "moving obstacle (docs/design-notes.md, \"Obstacle model\", \"Fresh seeds\" and \"Safety "
-      "horizon\").")
+      "moving obstacle. Three later changes of 2026-12-19 each made the model or the sensing more like "
+      "the world: the model reflects obstacles at the walls, knows that the first redraw is 2 s after "
+      "tick 0 (it had taken it as due at once, and start turns changed their mind after one tick), and "
+      "mission UAVs filter their own position fix with their dead-reckoned commands "
+      "(`noise.own_filter_gain` 0.3); each was neutral to slightly positive on fresh seeds (numbers in "
+      "docs/design-notes.md), and with them this study's hungarian rows have no collision (1188 "
+      "successes; docs/design-notes.md, \"Obstacle model\", \"World and sensors\", \"Fresh seeds\" "
+      "and \"Safety horizon\").")
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))

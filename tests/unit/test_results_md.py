@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""Unit test of deploy/results_md.py (docs/results.md from a study folder).
+
+A synthetic study (every file the generator reads, with rows chosen so that
+each figure can be worked out by hand) is turned into a results page; the
+test checks the numbers it prints and how it words the study's bar, both
+when every scenario meets it and when one does not.
+"""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+GENERATOR = os.path.join(HERE, "..", "..", "deploy", "results_md.py")
+FIELDS = ["scenario", "variant", "method", "seed", "success", "time_to_roundup_s", "collisions", "switches",
+          "path_length_m", "smoothness_rad", "min_clearance_uav_m", "min_clearance_obstacle_m",
+          "agreement_rate", "oracle_gap", "wall_s", "failure"]
+SCENARIOS = [f"{m}-{o}" for m in ("dispersed", "formation", "group") for o in ("free", "static", "dynamic", "mixed")]
+
+
+def row(scenario, method, seed, success, time=10.0, collisions=0, variant="default"):
+    return {"scenario": scenario, "variant": variant, "method": method, "seed": seed, "success": int(success),
+            "time_to_roundup_s": f"{time:.1f}" if success else "", "collisions": collisions, "switches": 0,
+            "path_length_m": 100.0, "smoothness_rad": 5.0, "min_clearance_uav_m": 1.0,
+            "min_clearance_obstacle_m": 1.0, "agreement_rate": 1.0, "oracle_gap": 0.0, "wall_s": 0.1,
+            "failure": "collision: uav 1 hit dynamic obstacle 2 at t=3.0 s" if collisions else ""}
+
+
+def write_part(study, part, rows):
+    d = os.path.join(study, part)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "results.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS)
+        w.writeheader()
+        w.writerows(rows)
+    with open(os.path.join(d, "results.md"), "w") as f:
+        f.write(f"# {part}\n\n| scenario | method | runs |\n|---|---|---|\n| {rows[0]['scenario']} | x | 1 |\n")
+
+
+def make_study(study, failing=None):
+    """20 seeds: hungarian succeeds everywhere in 10 s except `failing`
+    (scenario -> (failures, collision runs among them)); greedy succeeds in
+    the first 5 seeds of each scenario in 20 s."""
+    main = []
+    for s in SCENARIOS:
+        fails, colls = (failing or {}).get(s, (0, 0))
+        for seed in range(1, 21):
+            bad = seed <= fails
+            main.append(row(s, "hungarian", seed, not bad, collisions=1 if bad and seed <= colls else 0))
+            main.append(row(s, "greedy", seed, seed <= 5, time=20.0))
+    write_part(study, "main", main)
+    write_part(study, "smoothing", [row(s, "hungarian", 1, True, variant=v)
+                                    for s in SCENARIOS if s.startswith("formation") for v in ("raw", "smoothed")])
+    write_part(study, "robustness", [row(s, "hungarian", 1, True, variant="speed-0.5") for s in SCENARIOS])
+
+
+def generate(failing=None):
+    with tempfile.TemporaryDirectory() as tmp:
+        study, docs = os.path.join(tmp, "study"), os.path.join(tmp, "docs")
+        make_study(study, failing)
+        subprocess.run([sys.executable, GENERATOR, study, "--docs", docs], check=True, capture_output=True,
+                       timeout=60)
+        with open(os.path.join(docs, "results.md")) as f:
+            return f.read()
+
+
+class ResultsPage(unittest.TestCase):
+    def test_figures_worked_out_by_hand(self):
+        page = generate()
+        # 80 of 80 hungarian runs per escape mode; greedy 20 of 80 = 25 %
+        # (Wilson 95 %, z = 1.96: centre 0.2615, half-width 0.0934: 16.8-35.5)
+        self.assertIn("| dispersed | > 90 % | < 2 % | 100.0 % (95.4–100.0) |", page)
+        self.assertIn("25.0 % (16.8–35.5) |", page)
+        # hungarian 10 s against greedy 20 s: 50 % faster, as the paper says
+        self.assertIn("hungarian 10.0 s, greedy 20.0 s: hungarian is 50 % faster", page)
+        self.assertIn("hungarian overall: 240 of 240 runs succeed; 0 runs end in a collision.", page)
+        self.assertIn("Seeds 1..20 (20 per cell)", page)
+
+    def test_the_bar_met_everywhere(self):
+        page = generate({"dispersed-mixed": (1, 0)})  # 95 %: still met
+        self.assertIn("On these seeds it is met in all 12 scenarios (the lowest: dispersed-mixed, 95 %)", page)
+        self.assertNotIn("not in .", page)
+
+    def test_the_bar_missed(self):
+        page = generate({"group-static": (2, 1), "formation-mixed": (1, 1)})
+        self.assertIn("It is met in 10 of 12 scenarios; not in formation-mixed (95 %, 1 run with a collision), "
+                      "group-static (90 %, 1 run with a collision).", page)
+        self.assertIn("hungarian overall: 237 of 240 runs succeed; 2 runs end in a collision (all with "
+                      "obstacles; see below).", page)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,9 +1,10 @@
 # roundup_common: pure C++ (parameters, scenario files, geometry, random
-# numbers, smoothing). roundup_dds: the Fast DDS layer every process shares.
+# numbers, smoothing, the unicycle motion model). roundup_dds: the Fast DDS layer every process shares.
 add_library(roundup_common STATIC
   src/params.cpp
   src/scenario.cpp
   src/bezier.cpp
+  src/kinematics.cpp
   src/validate.cpp)
 target_include_directories(roundup_common PUBLIC include)
 target_link_libraries(roundup_common PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "roundup/common/bezier.hpp"
+#include "roundup/common/kinematics.hpp"
 #include "roundup/common/rng.hpp"
 
 namespace roundup::agent {
@@ -230,13 +231,13 @@ SensorFrame AgentCore::filter_own_position(const SensorFrame& raw) {
   // detections share the fix's error, so they are moved by the same offset:
   // relative geometry stays exact, absolute noise drops by about
   // sqrt(alpha / (2 - alpha)).
-  // The dead reckoning moves as the world does (integrate_unicycle,
-  // clamp_into_arena in world.cpp): along the heading the command was given
-  // at, not the new one (which has turned by omega dt since), and no
-  // further than the walls, which stop a UAV that presses into them. Over
-  // frames it missed (real time over DDS) the world held that command, one
-  // step per tick; after more than kMaxDeadReckoning ticks, or a frame that
-  // is not newer, it starts again from the fix.
+  // The dead reckoning moves as the world does (integrate_unicycle and
+  // clamp_into_arena, the world's own motion model): along the heading the
+  // command was given at, not the new one (which has turned by omega dt
+  // since), and no further than the walls, which stop a UAV that presses
+  // into them. Over frames it missed (real time over DDS) the world held
+  // that command, one step per tick; after more than kMaxDeadReckoning
+  // ticks, or a frame that is not newer, it starts again from the fix.
   constexpr int64_t kMaxDeadReckoning = 10;
   const double alpha = p_.noise.own_filter_gain;
   const int64_t ticks = own_estimate_ ? raw.tick - estimate_tick_ : 0;
@@ -245,12 +246,9 @@ SensorFrame AgentCore::filter_own_position(const SensorFrame& raw) {
   } else {
     Vec2 predicted = *own_estimate_;
     double heading = last_heading_;
-    const double r = p_.uav.radius;
     for (int64_t i = 0; i < ticks; ++i) {
-      predicted += last_v_ * p_.time.dt * Vec2(std::cos(heading), std::sin(heading));
-      predicted = Vec2(std::clamp(predicted.x(), r, std::max(r, p_.arena.width - r)),
-                       std::clamp(predicted.y(), r, std::max(r, p_.arena.height - r)));
-      heading += last_omega_ * p_.time.dt;
+      integrate_unicycle(predicted, heading, last_v_, last_omega_, 0.0, p_.time.dt);
+      clamp_into_arena(predicted, p_.uav.radius, p_.arena);
     }
     own_estimate_ = predicted + alpha * (raw.position - predicted);
   }

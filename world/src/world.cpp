@@ -288,34 +288,9 @@ std::string body_name(const Body& b) {
   return (b.role == Role::Mission ? "uav " : "target ") + std::to_string(b.id);
 }
 
-bool clamp_into_arena(Vec2& pos, double r, const ArenaParams& a) {
-  bool hit = false;
-  const double hi[2] = {a.width - r, a.height - r};
-  for (int k = 0; k < 2; ++k) {
-    if (pos[k] < r) {
-      pos[k] = r;
-      hit = true;
-    } else if (pos[k] > hi[k]) {
-      pos[k] = hi[k];
-      hit = true;
-    }
-  }
-  return hit;
-}
-
 }  // namespace
 
-// --- kinematics -------------------------------------------------------------
-
-void integrate_unicycle(Vec2& position, double& heading, double v, double omega, double theta_dis,
-                        double dt) {
-  // (2) explicit Euler on the pre-step heading: the body moves along the
-  // perturbed heading theta + theta_dis of this tick, then (1) turns the
-  // (unperturbed) heading state by omega * dt.
-  const double th = heading + theta_dis;
-  position += (v * dt) * Vec2(std::cos(th), std::sin(th));
-  heading = wrap_angle(heading + omega * dt);
-}
+// --- kinematics (integrate_unicycle, clamp_into_arena: common/kinematics) ---
 
 bool saturate_command(double& v, double& omega, double v_max, double r_min) {
   bool clipped = false;

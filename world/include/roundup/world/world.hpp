@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "roundup/common/kinematics.hpp"
 #include "roundup/common/messages.hpp"
 #include "roundup/common/params.hpp"
 
@@ -52,12 +53,7 @@ struct TrajectoryRow {
   int assigned_target;
 };
 
-/// (1)-(2): integrate one unicycle over dt with perturbation theta_dis (rad).
-/// Explicit Euler on the pre-step heading: position += v dt (cos, sin)(heading
-/// + theta_dis), then heading += omega dt (wrapped to (-pi, pi]).
-/// The caller saturates the command first (saturate_command; World::step does).
-void integrate_unicycle(Vec2& position, double& heading, double v, double omega,
-                        double theta_dis, double dt);
+// integrate_unicycle and clamp_into_arena: roundup/common/kinematics.hpp.
 /// Saturate a command to the UAV's limits; returns true if it had to.
 bool saturate_command(double& v, double& omega, double v_max, double r_min);
 

@@ -130,26 +130,28 @@ inline double forecast_gap(const Forecast& f, const Vec2& x, double body_radius)
   return (x - nearest).norm() - f.radius - body_radius - f.doubt;
 }
 
-// The roll-outs' and hovering's steps of 0.1 s.
+// The safety layer's roll-outs, hovering's look-ahead and the forecasts of
+// the obstacles step in kRolloutDt: the forecast of step s is the one for
+// the roll-outs' time s x kRolloutDt.
+constexpr double kRolloutDt = 0.1;  // s
 inline int rollout_steps(const ControlParams& cp) {
-  return std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / 0.1)));
+  return std::max(1, static_cast<int>(std::ceil(cp.safety_horizon / kRolloutDt)));
 }
 inline int hover_steps(const ControlParams& cp) {
-  return std::max(1, static_cast<int>(std::ceil(cp.hover_horizon / 0.1)));
+  return std::max(1, static_cast<int>(std::ceil(cp.hover_horizon / kRolloutDt)));
 }
 
 // The forecasts of every sensed obstacle at the roll-outs' steps, t = s x
-// 0.1 s for s = 0..steps: the same for every command a tick rates, so
+// kRolloutDt for s = 0..steps: the same for every command a tick rates, so
 // safety_filter works them out once (its roll-outs ask for tens of
 // thousands of obstacle gaps per UAV and tick).
 class Forecasts {
  public:
-  static constexpr double kDt = 0.1;
   Forecasts(const ControlInput& in, const ControlParams& cp, int steps)
       : n_(in.obstacles.size()) {
     all_.reserve(n_ * (steps + 1));
     for (int s = 0; s <= steps; ++s)
-      for (const auto& o : in.obstacles) all_.push_back(forecast(in, o, s * kDt, cp));
+      for (const auto& o : in.obstacles) all_.push_back(forecast(in, o, s * kRolloutDt, cp));
   }
   /// The forecasts at step s (0 <= s <= steps), one per obstacle.
   const Forecast* at(int s) const { return all_.data() + static_cast<std::size_t>(s) * n_; }
@@ -577,7 +579,7 @@ template <std::size_t N>
 std::array<double, N> rollout_clearances(const ControlInput& in, const Forecasts& fc, double v, double omega,
                                          const ControlParams& cp, const UavParams& up, const ArenaParams& arena,
                                          const std::array<double, N>& turn_times, bool squeeze_on) {
-  const double dt = 0.1;
+  const double dt = kRolloutDt;
   const int steps = rollout_steps(cp);
   struct Branch {
     Vec2 x;

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "roundup/common/kinematics.hpp"
+
 namespace roundup::agent {
 namespace {
 
@@ -38,22 +40,12 @@ double predicted_gap(const Vec2& x, const ObstacleView& o, double t, double body
   return (x - (o.position + o.velocity * t)).norm() - o.radius - body_radius;
 }
 
-// The world's reflection of an obstacle centre at the walls, one axis
-// (world.cpp): below lo it comes back as far above it, above hi as far
-// below it, then it is clamped to [lo, hi].
-inline double fold_axis(double c, double lo, double hi) {
-  if (c < lo)
-    c = 2.0 * lo - c;
-  else if (c > hi)
-    c = 2.0 * hi - c;
-  return std::clamp(c, lo, std::max(lo, hi));
-}
-
-// The fold of the interval [a, b] (a <= b): an interval again, since the
+// The fold (reflect_axis, the world's own) of the interval [a, b] (a <= b): an
+// interval again, since the
 // fold is continuous; its ends are those of the ends' folds, or the wall
 // lines the interval crosses.
 inline std::pair<double, double> fold_interval(double a, double b, double lo, double hi) {
-  const double fa = fold_axis(a, lo, hi), fb = fold_axis(b, lo, hi);
+  const double fa = reflect_axis(a, lo, hi), fb = reflect_axis(b, lo, hi);
   double first = std::min(fa, fb), last = std::max(fa, fb);
   if (a < lo && b > lo) first = lo;
   if (a < hi && b > hi) last = hi;
@@ -111,11 +103,11 @@ inline Forecast forecast(const ControlInput& in, const ObstacleView& o, double t
     // disc around the folded positions.
     const double lo = o.radius, hi_x = m.width - o.radius, hi_y = m.height - o.radius;
     if (std::min(c1.x(), f.x0) < lo || std::max(c1.x(), f.x1) > hi_x) {
-      const double cx = fold_axis(c1.x(), lo, hi_x) - c1.x();
+      const double cx = reflect_axis(c1.x(), lo, hi_x) - c1.x();
       std::tie(f.x0, f.x1) = fold_interval(f.x0 + cx, f.x1 + cx, lo, hi_x);
     }
     if (std::min(c1.y(), f.y0) < lo || std::max(c1.y(), f.y1) > hi_y) {
-      const double cy = fold_axis(c1.y(), lo, hi_y) - c1.y();
+      const double cy = reflect_axis(c1.y(), lo, hi_y) - c1.y();
       std::tie(f.y0, f.y1) = fold_interval(f.y0 + cy, f.y1 + cy, lo, hi_y);
     }
   }

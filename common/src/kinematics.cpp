@@ -1,5 +1,6 @@
 #include "roundup/common/kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace roundup {
@@ -26,6 +27,14 @@ bool clamp_into_arena(Vec2& pos, double r, const ArenaParams& a) {
     }
   }
   return hit;
+}
+
+double reflect_axis(double c, double lo, double hi) {
+  if (c < lo)
+    c = 2.0 * lo - c;
+  else if (c > hi)
+    c = 2.0 * hi - c;
+  return std::clamp(c, lo, std::max(lo, hi));
 }
 
 }  // namespace roundup

@@ -687,14 +687,11 @@ void World::step(const std::map<int, Command>& cmds) {
     o.position += o.velocity * dt;
     const double hi[2] = {p_.arena.width - o.radius, p_.arena.height - o.radius};
     for (int k = 0; k < 2; ++k) {
-      if (o.position[k] < o.radius) {
-        o.position[k] = 2.0 * o.radius - o.position[k];
+      if (o.position[k] < o.radius)
         o.velocity[k] = std::abs(o.velocity[k]);
-      } else if (o.position[k] > hi[k]) {
-        o.position[k] = 2.0 * hi[k] - o.position[k];
+      else if (o.position[k] > hi[k])
         o.velocity[k] = -std::abs(o.velocity[k]);
-      }
-      o.position[k] = std::clamp(o.position[k], o.radius, std::max(o.radius, hi[k]));
+      o.position[k] = reflect_axis(o.position[k], o.radius, hi[k]);
     }
   }
 

@@ -18,4 +18,10 @@ void integrate_unicycle(Vec2& position, double& heading, double v, double omega,
 /// into a wall slides along it); returns true if it had to.
 bool clamp_into_arena(Vec2& pos, double r, const ArenaParams& a);
 
+/// A moving obstacle's reflection at the walls, one axis: a centre c below
+/// lo comes back as far above it, above hi as far below it, then it is
+/// clamped to [lo, hi]. The world moves obstacles by it; the safety layer's
+/// obstacle model folds its predictions by it.
+double reflect_axis(double c, double lo, double hi);
+
 }  // namespace roundup

@@ -40,10 +40,9 @@ double predicted_gap(const Vec2& x, const ObstacleView& o, double t, double body
   return (x - (o.position + o.velocity * t)).norm() - o.radius - body_radius;
 }
 
-// The fold (reflect_axis, the world's own) of the interval [a, b] (a <= b): an
-// interval again, since the
-// fold is continuous; its ends are those of the ends' folds, or the wall
-// lines the interval crosses.
+// The fold (reflect_axis, the world's own) of the interval [a, b] (a <= b):
+// an interval again, since the fold is continuous; its ends are those of the
+// ends' folds, or the wall lines the interval crosses.
 inline std::pair<double, double> fold_interval(double a, double b, double lo, double hi) {
   const double fa = reflect_axis(a, lo, hi), fb = reflect_axis(b, lo, hi);
   double first = std::min(fa, fb), last = std::max(fa, fb);

@@ -16,6 +16,7 @@ import math
 import os
 import shutil
 import statistics
+import sys
 
 MODES = ("dispersed", "formation", "group")
 MAPS = ("free", "static", "dynamic", "mixed")
@@ -54,6 +55,28 @@ def table_body(md_path):
         lines = f.read().splitlines()
     start = next(i for i, l in enumerate(lines) if l.startswith("| scenario"))
     return "\n".join(lines[start:])
+
+
+def collision_paragraph(rows, methods):
+    """The study's runs with a collision, per method (hungarian's listed), and what is known of them."""
+    def coll(meth):
+        return [r for r in rows if r["method"] == meth and int(r["collisions"]) > 0]
+    counts = ", ".join(f"{m} {len(coll(m))}" for m in methods)
+    h = coll("hungarian")
+    listed = ("" if not h else ": " + "; ".join(
+        f"{r['scenario']} seed {r['seed']} ({r['failure'].removeprefix('collision: ')})" for r in h[:10]) +
+        ("; ..." if len(h) > 10 else ""))
+    return ("- **Collisions are rare but not zero.** Runs with a collision in this study: " + counts +
+            (f" (hungarian{listed})" if h else "") + ". Nearly all we have seen are on the maps with moving "
+            "obstacles: a unicycle that hovers cannot turn, so a pursuer stopped in a pocket next to a static "
+            "obstacle, or squeezed between a static and a moving one (they redraw their velocity every 2 s), "
+            "can be reached by the moving one before it gets out; the safety layer's escape rule, which frees "
+            "pursuers stuck next to a static obstacle, can also misjudge a noisy sensed gap. These seeds are "
+            "among those most changes were chosen on: on seeds no change was chosen on, hungarian still has a "
+            "collision in a few of every thousand runs with moving obstacles (the measured rates: README, "
+            "\"Status\"). Every "
+            "change, the variants tried and not kept, and the traced collisions, with their numbers: "
+            "docs/design-notes.md, \"Open problems\", \"Safety horizon\" and \"Obstacle model\".")
 
 
 def main():
@@ -155,50 +178,14 @@ def main():
     w("- **The traditional method is not as hopeless as the paper says** on formation escape (the three "
       "targets stay within R_form of each other, so 'nearest target' spreads the pursuers reasonably); it "
       "fails as the paper says on dispersed escape.")
-    w("- **Collisions are rare but not zero**, nearly all on the mixed maps: a unicycle that hovers cannot "
-      "turn, and one squeezed between a static and a moving obstacle (they redraw their velocity every 2 s) "
-      "can lose the race; the safety layer's escape rule, which frees pursuers stuck next to a static "
-      "obstacle, can also misjudge a noisy sensed gap (docs/design-notes.md, \"Open problems\"). The "
-      "hover, obstacle-uncertainty and escape rules and the 2.25 s horizon took them from 41 runs in 1200 "
-      "to a few. On 13 scenarios x 800 seeds (10400 runs) 10 have one: in 7 a pursuer hovered a few "
-      "tenths of a metre from a static obstacle, 6 of them with neither turning circle free, until a "
-      "moving obstacle came (the pin penalty took such runs from 13 to 7); 3 are on maps without static "
-      "obstacles, two of them a pass of a moving obstacle taken because hovering was rated worse under "
-      "the growing doubt about the obstacle's course. Those 800 seeds (1-400, 1001-1400) are the ones the "
-      "last changes were measured on, and the study's seeds 1-100 are among them: on seeds no change was "
-      "chosen on (3001-3400 and 4001-4400) the mixed maps had 19 runs with a collision in 2400 (0.8 %), "
-      "against 7 in 2400 (0.3 %) on the seeds we tuned on (p = 0.03), and 97.8 % successes against "
-      "98.4 %; with seeds 5001-5400, 31 in 3600 (0.9 %). The squeeze rating of the safety layer (a "
-      "passage between a static and a moving obstacle needs 3 m more than two margins) took those 3600 "
-      "fresh runs from 31 to 19 collision runs (0.5 %) with 9 more successes; on the study's seeds it "
-      "changed neither the hungarian collision count nor, beyond a few runs, the successes (1192 -> 1188). "
-      "What was left on fresh seeds were pursuers pinned in pockets between a static obstacle and moving "
-      "ones, which the 2.25 s roll-out saw too late; a 3 s safety horizon (2026-12-18, evening) took 4300 "
-      "fresh-seed runs (mixed maps, seeds 7001-7400; 13 scenarios, seeds 8001-8100; the 6 with moving "
-      "obstacles, seeds 6001-6300) from 13 collision runs to 5 (sign test p = 0.10) with 7 fewer "
-      "successes, at 48 % more instructions in the one-process runner and 2-3 % fewer "
-      "lockstep ticks/s over DDS (docs/benchmarks.md); in this study it took hungarian from 1188 to "
-      "1196 successes and 1 collision run (formation-mixed seed 97: a pursuer jammed with two others at "
-      "a target pinned on the north wall, hovering there until a moving obstacle came). The safety "
-      "layer's model of a moving obstacle then became the world's own rule (2026-12-19, "
-      "`control.obstacle_model: redraw`: the sensed velocity until the next redraw, then any velocity the "
-      "redraw may draw, instead of a doubt of 2 m/s per second): on 6000 fresh runs of the 6 scenarios "
-      "with moving obstacles (seeds 9001-9200, 10001-10400, 11001-11400) successes 5919 -> 5946 (64 "
-      "runs won, 37 lost, p = 0.01) and collision runs 18 -> 11 (0.18 %); on this study's seeds it went "
-      "the other way, 1196 -> 1192 successes (2 won, 6 lost) and 1 -> 3 collision runs, each with a "
-      "moving obstacle. Three later changes of 2026-12-19 each made the model or the sensing more like "
-      "the world: the model reflects obstacles at the walls, knows that the first redraw is 2 s after "
-      "tick 0 (it had taken it as due at once, and start turns changed their mind after one tick), and "
-      "mission UAVs filter their own position fix with their dead-reckoned commands "
-      "(`noise.own_filter_gain` 0.3); each was neutral to slightly positive on fresh seeds (numbers in "
-      "docs/design-notes.md), and with them this study's hungarian rows have no collision (1188 "
-      "successes; docs/design-notes.md, \"Obstacle model\", \"World and sensors\", \"Fresh seeds\" "
-      "and \"Safety horizon\").")
+    w(collision_paragraph(main_rows, methods))
     w("")
     w("## All 12 scenarios\n")
     w(table_body(os.path.join(a.study, "main", "results.md")))
     w("")
-    w("![success rate by scenario and method](figures/success-main.png)\n")
+    w("![success rate by scenario and method](figures/success-main.png)\n"
+      if os.path.exists(os.path.join(a.study, "main", "success.png")) else
+      "*The success chart was not produced: main/success.png is missing from the study folder.*\n")
     w("## Smoothing (formation escape)\n")
     w("`control.smoothing: true` smooths the reference velocity online (the quadratic Bezier of the last three "
       "desired velocities); `raw` is the default.\n")
@@ -227,6 +214,7 @@ def main():
       "to the PNGs in `docs/figures/`.\n")
     fig_dir = os.path.join(a.docs, "figures")
     os.makedirs(fig_dir, exist_ok=True)
+    missing = []
     for part in ("main", "smoothing", "robustness"):
         for ext in ("svg", "png"):
             src = os.path.join(a.study, part, f"success.{ext}")
@@ -242,11 +230,19 @@ def main():
                     if os.path.exists(p):
                         shutil.copyfile(p, os.path.join(fig_dir, f"{s}-{name}.{ext}"))
             w(f"### {s}\n")
-            w(f"![{s} trajectories](figures/{s}-trajectories.png)\n")
-            w(f"![{s} snapshots](figures/{s}-snapshots.png)\n")
+            for name in ("trajectories", "snapshots"):
+                # The study's own figure, not one an earlier study left in docs/figures.
+                if os.path.exists(os.path.join(src, f"{name}.png")):
+                    w(f"![{s} {name}](figures/{s}-{name}.png)\n")
+                else:
+                    missing.append(f"{s}-{name}.png")
+                    w(f"*The {name} figure was not produced: {src}/{name}.png is missing.*\n")
     with open(os.path.join(a.docs, "results.md"), "w") as f:
         f.write("\n".join(out) + "\n")
     print(f"wrote {os.path.join(a.docs, 'results.md')} and {fig_dir}/")
+    if missing:
+        print(f"results_md: {len(missing)} figures missing from {a.study}/figures (the page says so where each "
+              f"would be): {', '.join(missing)}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -3,8 +3,9 @@
 
 A synthetic study (every file the generator reads, with rows chosen so that
 each figure can be worked out by hand) is turned into a results page; the
-test checks the numbers it prints and how it words the study's bar, both
-when every scenario meets it and when one does not.
+test checks the numbers it prints, how it words the study's bar (both when
+every scenario meets it and when one does not), that it lists the study's
+collision runs, and that it links only the figures the study produced.
 """
 import csv
 import os
@@ -57,19 +58,40 @@ def make_study(study, failing=None):
     write_part(study, "robustness", [row(s, "hungarian", 1, True, variant="speed-0.5") for s in SCENARIOS])
 
 
-def generate(failing=None):
+def add_figures(study, scenarios):
+    """Stand-in figure files (the generator only copies and links them)."""
+    for s in scenarios:
+        d = os.path.join(study, "figures", s)
+        os.makedirs(d, exist_ok=True)
+        for name in ("trajectories", "snapshots"):
+            for ext in ("svg", "png"):
+                with open(os.path.join(d, f"{name}.{ext}"), "w") as f:
+                    f.write(f"{s} {name}\n")
+    with open(os.path.join(study, "main", "success.png"), "w") as f:
+        f.write("chart\n")
+
+
+def generate(failing=None, figures=(), docs=None):
+    """The page, and what the generator printed on stderr (into `docs`, a fresh folder unless given)."""
     with tempfile.TemporaryDirectory() as tmp:
-        study, docs = os.path.join(tmp, "study"), os.path.join(tmp, "docs")
+        study, docs = os.path.join(tmp, "study"), docs or os.path.join(tmp, "docs")
         make_study(study, failing)
-        subprocess.run([sys.executable, GENERATOR, study, "--docs", docs], check=True, capture_output=True,
-                       timeout=60)
+        if figures:
+            add_figures(study, figures)
+        done = subprocess.run([sys.executable, GENERATOR, study, "--docs", docs], check=True, capture_output=True,
+                              timeout=60, text=True)
         with open(os.path.join(docs, "results.md")) as f:
-            return f.read()
+            page = f.read()
+        for s in figures:
+            for name in ("trajectories", "snapshots"):
+                for ext in ("svg", "png"):
+                    assert os.path.exists(os.path.join(docs, "figures", f"{s}-{name}.{ext}")), (s, name, ext)
+        return page, done.stderr
 
 
 class ResultsPage(unittest.TestCase):
     def test_figures_worked_out_by_hand(self):
-        page = generate()
+        page, _ = generate()
         # 80 of 80 hungarian runs per escape mode; greedy 20 of 80 = 25 %
         # (Wilson 95 %, z = 1.96: centre 0.2615, half-width 0.0934: 16.8-35.5)
         self.assertIn("| dispersed | > 90 % | < 2 % | 100.0 % (95.4–100.0) |", page)
@@ -80,16 +102,45 @@ class ResultsPage(unittest.TestCase):
         self.assertIn("Seeds 1..20 (20 per cell)", page)
 
     def test_the_bar_met_everywhere(self):
-        page = generate({"dispersed-mixed": (1, 0)})  # 95 %: still met
+        page, _ = generate({"dispersed-mixed": (1, 0)})  # 95 %: still met
         self.assertIn("On these seeds it is met in all 12 scenarios (the lowest: dispersed-mixed, 95 %)", page)
         self.assertNotIn("not in .", page)
 
     def test_the_bar_missed(self):
-        page = generate({"group-static": (2, 1), "formation-mixed": (1, 1)})
+        page, _ = generate({"group-static": (2, 1), "formation-mixed": (1, 1)})
         self.assertIn("It is met in 10 of 12 scenarios; not in formation-mixed (95 %, 1 run with a collision), "
                       "group-static (90 %, 1 run with a collision).", page)
         self.assertIn("hungarian overall: 237 of 240 runs succeed; 2 runs end in a collision (all with "
                       "obstacles; see below).", page)
+        # the study's own collision runs, listed from its rows
+        self.assertIn("Runs with a collision in this study: hungarian 2, greedy 0 (hungarian: formation-mixed "
+                      "seed 1 (uav 1 hit dynamic obstacle 2 at t=3.0 s); group-static seed 1 (uav 1 hit dynamic "
+                      "obstacle 2 at t=3.0 s)).", page)
+
+    def test_figures_linked_only_where_produced(self):
+        page, err = generate(figures=["dispersed-free", "group-mixed"])
+        self.assertIn("![dispersed-free trajectories](figures/dispersed-free-trajectories.png)", page)
+        self.assertIn("![group-mixed snapshots](figures/group-mixed-snapshots.png)", page)
+        self.assertIn("![success rate by scenario and method](figures/success-main.png)", page)
+        # the other 10 scenarios' figures are missing: said, not linked
+        self.assertNotIn("figures/formation-static-trajectories.png", page)
+        self.assertIn("*The trajectories figure was not produced:", page)
+        self.assertEqual(page.count("was not produced"), 20)
+        self.assertIn("20 figures missing", err)
+        self.assertIn("formation-static-trajectories.png", err)
+        # none at all: the chart is not linked either
+        bare, _ = generate()
+        self.assertNotIn("](figures/", bare)
+        self.assertIn("*The success chart was not produced", bare)
+
+    def test_figures_of_an_earlier_study_not_linked(self):
+        with tempfile.TemporaryDirectory() as docs:
+            generate(figures=["dispersed-free"], docs=docs)
+            # a later study without figures, into the same docs folder: the old PNGs stay, unlinked
+            page, err = generate(docs=docs)
+            self.assertTrue(os.path.exists(os.path.join(docs, "figures", "dispersed-free-trajectories.png")))
+            self.assertNotIn("figures/dispersed-free-trajectories.png", page)
+            self.assertIn("24 figures missing", err)
 
 
 if __name__ == "__main__":

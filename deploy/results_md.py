@@ -236,7 +236,9 @@ def main():
                     w(f"![{s} {name}](figures/{s}-{name}.png)\n")
                 else:
                     missing.append(f"{s}-{name}.png")
-                    w(f"*The {name} figure was not produced: {src}/{name}.png is missing.*\n")
+                    # relative to the study folder: the page names no path of the machine it was made on
+                    w(f"*The {name} figure was not produced: figures/{s}/{name}.png is missing from the study "
+                      "folder.*\n")
     with open(os.path.join(a.docs, "results.md"), "w") as f:
         f.write("\n".join(out) + "\n")
     print(f"wrote {os.path.join(a.docs, 'results.md')} and {fig_dir}/")

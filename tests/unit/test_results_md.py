@@ -124,7 +124,8 @@ class ResultsPage(unittest.TestCase):
         self.assertIn("![success rate by scenario and method](figures/success-main.png)", page)
         # the other 10 scenarios' figures are missing: said, not linked
         self.assertNotIn("figures/formation-static-trajectories.png", page)
-        self.assertIn("*The trajectories figure was not produced:", page)
+        self.assertIn("*The trajectories figure was not produced: figures/formation-static/trajectories.png is "
+                      "missing from the study folder.*", page)
         self.assertEqual(page.count("was not produced"), 20)
         self.assertIn("20 figures missing", err)
         self.assertIn("formation-static-trajectories.png", err)

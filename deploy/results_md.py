@@ -44,6 +44,11 @@ def rate(rows):
     return k, n, f"{100 * k / max(1, n):.1f} % ({100 * lo:.1f}–{100 * hi:.1f})"
 
 
+def collided(r):
+    """Whether the run of this results.csv row ended with a collision."""
+    return int(r["collisions"]) > 0
+
+
 def mean_time(rows):
     t = [float(r["time_to_roundup_s"]) for r in rows if r["success"] == "1" and r["time_to_roundup_s"]]
     return statistics.mean(t) if t else float("nan")
@@ -60,7 +65,7 @@ def table_body(md_path):
 def collision_paragraph(rows, methods):
     """The study's runs with a collision, per method (hungarian's listed), and what is known of them."""
     def coll(meth):
-        return [r for r in rows if r["method"] == meth and int(r["collisions"]) > 0]
+        return [r for r in rows if r["method"] == meth and collided(r)]
     counts = ", ".join(f"{m} {len(coll(m))}" for m in methods)
     h = coll("hungarian")
     listed = ("" if not h else ": " + "; ".join(
@@ -115,20 +120,20 @@ def main():
     g = [r for r in main_rows if r["method"] == "greedy"]
     th, tg = mean_time(h), mean_time(g)
     kh, nh, _ = rate(h)
-    coll_h = sum(int(r["collisions"]) > 0 for r in h)
+    coll_h = sum(collided(r) for r in h)
     w(f"- Time to roundup (mean over successful runs, all 12 scenarios): hungarian {th:.1f} s, greedy {tg:.1f} s: "
       f"hungarian is {100 * (1 - th / tg):.0f} % faster (the paper: 50 %). Greedy's successes are the easy runs, "
       "so the comparison flatters it.")
-    coll_obstacle = sum(int(r["collisions"]) > 0 and "obstacle" in r.get("failure", "") for r in h)
+    coll_obstacle = sum(collided(r) and "obstacle" in r.get("failure", "") for r in h)
     kinds = ("all with obstacles" if coll_obstacle == coll_h else
              f"{coll_obstacle} with obstacles, {coll_h - coll_obstacle} between UAVs")
     w(f"- hungarian overall: {kh} of {nh} runs succeed; {coll_h} run{'' if coll_h == 1 else 's'} "
       f"end{'s' if coll_h == 1 else ''} in a collision" + (f" ({kinds}; see below)." if coll_h else "."))
-    def collided(s):
-        return sum(1 for r in h if r["scenario"] == s and int(r["collisions"]) > 0)
-    bad = [(s, k, n, collided(s)) for s, k, n in
+    def collision_runs(s):
+        return sum(1 for r in h if r["scenario"] == s and collided(r))
+    bad = [(s, k, n, collision_runs(s)) for s, k, n in
            ((s, *rate([r for r in h if r["scenario"] == s])[:2]) for s in dict.fromkeys(r["scenario"] for r in h))
-           if k < 0.95 * n or collided(s) > 0]
+           if k < 0.95 * n or collision_runs(s) > 0]
     scenarios = list(dict.fromkeys(r["scenario"] for r in h))
     bar = "- Our own bar is higher than the paper's: >= 95 % in every scenario with zero collisions."
     if bad:
@@ -203,7 +208,7 @@ def main():
     for v in variants:
         rows_v = [r for r in robust_rows if r["variant"] == v]
         cells = [rate([r for r in rows_v if r["scenario"].startswith(m)])[2] for m in MODES]
-        w(f"| {v} | " + " | ".join(cells) + f" | {sum(int(r['collisions']) > 0 for r in rows_v)} |")
+        w(f"| {v} | " + " | ".join(cells) + f" | {sum(collided(r) for r in rows_v)} |")
     w("")
     w("<details><summary>per scenario</summary>\n")
     w(table_body(os.path.join(a.study, "robustness", "results.md")))

@@ -1,4 +1,4 @@
-#include "roundup/common/dds_convert.hpp"
+#include "roundup/dds/convert.hpp"
 
 namespace roundup::dds {
 
@@ -44,6 +44,29 @@ void get_claim_core(C& c, const M& m) {
   c.cost = m.cost();
 }
 
+msg::TargetObservation observation(const TargetObservation& t) {
+  msg::TargetObservation o;
+  o.target_id(static_cast<uint16_t>(t.target_id));
+  o.stamp_tick(t.stamp_tick);
+  o.position(v2(t.position));
+  o.velocity(v2(t.velocity));
+  return o;
+}
+TargetObservation observation(const msg::TargetObservation& o) {
+  return TargetObservation{o.target_id(), o.stamp_tick(), v2(o.position()), v2(o.velocity())};
+}
+
+msg::RelayedUav relayed(const RelayedUav& u) {
+  msg::RelayedUav m;
+  m.uav_id(static_cast<uint16_t>(u.uav_id));
+  m.tick(u.tick);
+  m.hops(static_cast<uint16_t>(u.hops));
+  m.position(v2(u.position));
+  m.heading(u.heading);
+  put_claim_core(m.claim(), u.claim);
+  return m;
+}
+
 }  // namespace
 
 msg::SensorFrame to_msg(const SensorFrame& f) {
@@ -79,8 +102,8 @@ SensorFrame from_msg(const msg::SensorFrame& m) {
   for (const auto& d : m.targets()) f.targets.push_back(det(d));
   for (const auto& d : m.uavs()) f.uavs.push_back(det(d));
   for (const auto& o : m.obstacles())
-    f.obstacles.push_back(ObstacleDetection{o.obstacle_id(), v2(o.position()), v2(o.velocity()),
-                                            o.radius(), o.dynamic()});
+    f.obstacles.push_back(
+        ObstacleDetection{o.obstacle_id(), v2(o.position()), v2(o.velocity()), o.radius(), o.dynamic()});
   return f;
 }
 
@@ -100,15 +123,15 @@ msg::Perception to_msg(const Perception& p) {
   m.tick(p.tick);
   m.position(v2(p.position));
   m.heading(p.heading);
-  for (const auto& t : p.targets) {
-    msg::TargetObservation o;
-    o.target_id(static_cast<uint16_t>(t.target_id));
-    o.stamp_tick(t.stamp_tick);
-    o.position(v2(t.position));
-    o.velocity(v2(t.velocity));
-    m.targets().push_back(o);
-  }
+  for (const auto& t : p.targets) m.targets().push_back(observation(t));
   put_claim_core(m.claim(), p.claim);
+  for (const auto& u : p.relayed_uavs) m.relayed_uavs().push_back(relayed(u));
+  for (const auto& t : p.relayed_tracks) {
+    msg::RelayedTrack r;
+    r.source(static_cast<uint16_t>(t.source));
+    r.observation(observation(t.observation));
+    m.relayed_tracks().push_back(r);
+  }
   return m;
 }
 
@@ -118,8 +141,14 @@ Perception from_msg(const msg::Perception& m) {
   p.tick = m.tick();
   p.position = v2(m.position());
   p.heading = m.heading();
-  for (const auto& o : m.targets())
-    p.targets.push_back(TargetObservation{o.target_id(), o.stamp_tick(), v2(o.position()), v2(o.velocity())});
+  for (const auto& o : m.targets()) p.targets.push_back(observation(o));
+  for (const auto& u : m.relayed_uavs()) {
+    RelayedUav r{u.uav_id(), u.tick(), u.hops(), v2(u.position()), u.heading(), {}};
+    get_claim_core(r.claim, u.claim());
+    p.relayed_uavs.push_back(r);
+  }
+  for (const auto& t : m.relayed_tracks())
+    p.relayed_tracks.push_back(RelayedTrack{t.source(), observation(t.observation())});
   const msg::ClaimSummary& mc = m.claim();
   // A writer whose Perception type has no `claim` yet (an older recording,
   // another vendor's tool) leaves every field at zero: that is no claim, not

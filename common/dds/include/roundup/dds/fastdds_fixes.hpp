@@ -12,7 +12,7 @@ bool lease_check_fix_active();
 
 /// lease_check_fix_active(), with a warning in the log (once per process)
 /// when it is false. Every process that creates a participant calls it
-/// (Node does), which also links the fix into the executable.
+/// (participant_qos() does), which also links the fix into the executable.
 bool warn_unless_lease_fix_active();
 
 }  // namespace roundup::dds

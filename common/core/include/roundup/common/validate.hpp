@@ -2,7 +2,7 @@
 // checked before it reaches a core (world, agent, target). Pure functions of
 // the sample and what the receiver knows (arena, roster, its current tick),
 // so that tests and fuzzers call them without DDS. Who sent a sample (its
-// DDS participant) is checked by the node (dds_node.hpp, check_source).
+// DDS participant) is checked by the node (roundup/dds/node.hpp, check_source).
 // What a process rejects is counted per topic and kind, and logged once per
 // source (RejectLog).
 #pragma once

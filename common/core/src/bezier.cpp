@@ -20,8 +20,7 @@ std::vector<Vec2> bezier_smooth(const std::vector<Vec2>& path, int window, int s
   const std::size_t step = static_cast<std::size_t>(window - 1);
   while (start + 1 < path.size()) {
     const std::size_t end = std::min(start + step, path.size() - 1);
-    std::vector<Vec2> ctrl(path.begin() + static_cast<long>(start),
-                           path.begin() + static_cast<long>(end) + 1);
+    std::vector<Vec2> ctrl(path.begin() + static_cast<long>(start), path.begin() + static_cast<long>(end) + 1);
     for (int s = 1; s <= samples; ++s) out.push_back(bezier_point(ctrl, double(s) / samples));
     start = end;
   }

@@ -8,19 +8,24 @@ namespace roundup {
 const char* to_string(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
 const char* to_string(Method m) {
   switch (m) {
-    case Method::Hungarian: return "hungarian";
-    case Method::Greedy: return "greedy";
-    case Method::Auction: return "auction";
+    case Method::Hungarian:
+      return "hungarian";
+    case Method::Greedy:
+      return "greedy";
+    case Method::Auction:
+      return "auction";
   }
   return "?";
 }
 const char* to_string(OnCapture m) { return m == OnCapture::Hold ? "hold" : "land"; }
-const char* to_string(ObstacleModel m) { return m == ObstacleModel::Drift ? "drift" : "redraw"; }
 const char* to_string(EscapeMode m) {
   switch (m) {
-    case EscapeMode::Dispersed: return "dispersed";
-    case EscapeMode::Formation: return "formation";
-    case EscapeMode::Group: return "group";
+    case EscapeMode::Dispersed:
+      return "dispersed";
+    case EscapeMode::Formation:
+      return "formation";
+    case EscapeMode::Group:
+      return "group";
   }
   return "unknown";
 }

@@ -11,18 +11,18 @@
 
 #include <spdlog/spdlog.h>
 
-#include "roundup/common/dds_node.hpp"
-#include "roundup/common/logging.hpp"
+#include "roundup/dds/logging.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace roundup {
 
 /// Exit codes of the world, agent and target processes.
 enum ExitCode : int {
-  kExitSuccess = 0,       ///< world: mission succeeded; agent/target: run ended normally
-  kExitMissionFailed = 1, ///< world: mission failed
-  kExitBadInput = 2,      ///< bad usage, bad scenario, id not in the roster
-  kExitPeerLost = 4,      ///< the world (or a needed peer) disappeared or never came
-  kExitInternal = 5,      ///< an unexpected error (message on stderr)
+  kExitSuccess = 0,        ///< world: mission succeeded; agent/target: run ended normally
+  kExitMissionFailed = 1,  ///< world: mission failed
+  kExitBadInput = 2,       ///< bad usage, bad scenario, id not in the roster
+  kExitPeerLost = 4,       ///< the world (or a needed peer) disappeared or never came
+  kExitInternal = 5,       ///< an unexpected error (message on stderr)
 };
 
 /// What App::run returns to be built again, with a new DDS participant: the
@@ -52,8 +52,7 @@ int run_process(const std::function<int()>& run, const std::function<void()>& st
 /// included, is destroyed first); a stop signal that comes in between stays
 /// pending (blocked) and stops the new one.
 template <class App>
-int run_app(const std::string& log_name, const std::string& level,
-            const std::function<std::unique_ptr<App>()>& make) {
+int run_app(const std::string& log_name, const std::string& level, const std::function<std::unique_ptr<App>()>& make) {
   block_stop_signals();  // before any DDS thread exists
   setup_logging(log_name, level);
   std::unique_ptr<App> app;
@@ -62,8 +61,9 @@ int run_app(const std::string& log_name, const std::string& level,
       app.reset();  // the old participant leaves the domain first
       // Over UDPv4 only from now on (dds::use_udp_only says why).
       dds::use_udp_only();
-      spdlog::info("starting again with a new DDS participant (over UDP), to rejoin the run as a restarted "
-                   "process");
+      spdlog::info(
+          "starting again with a new DDS participant (over UDP), to rejoin the run as a restarted "
+          "process");
     }
     try {
       app = make();

@@ -1,4 +1,4 @@
-#include "roundup/common/session.hpp"
+#include "roundup/dds/session.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,9 +6,9 @@
 #include <spdlog/spdlog.h>
 
 #include "roundup.h"
-#include "roundup/common/dds_convert.hpp"
-#include "roundup/common/process.hpp"
 #include "roundup/common/scenario.hpp"
+#include "roundup/dds/convert.hpp"
+#include "roundup/dds/process.hpp"
 
 namespace roundup::dds {
 
@@ -31,8 +31,7 @@ msg::Scenario to_msg(const ScenarioInfo& s) {
   return m;
 }
 
-bool wait_until(Node& node, const std::function<bool()>& ready, double timeout_s,
-                const std::atomic<bool>& stop) {
+bool wait_until(Node& node, const std::function<bool()>& ready, double timeout_s, const std::atomic<bool>& stop) {
   using clock = std::chrono::steady_clock;
   const auto deadline = clock::now() + std::chrono::duration<double>(timeout_s);
   while (!stop.load()) {
@@ -45,10 +44,11 @@ bool wait_until(Node& node, const std::function<bool()>& ready, double timeout_s
   return ready();
 }
 
-std::optional<ScenarioInfo> wait_for_scenario(Node& node, fdds::DataReader* reader,
-                                              double timeout_s, const std::atomic<bool>& stop) {
+std::optional<ScenarioInfo> wait_for_scenario(Node& node, fdds::DataReader* reader, double timeout_s,
+                                              const std::atomic<bool>& stop) {
   std::vector<msg::Scenario> got;
-  wait_until(node, [&] { return take_all(reader, got) > 0 || !got.empty(); }, timeout_s, stop);
+  wait_until(
+      node, [&] { return take_all(reader, got) > 0 || !got.empty(); }, timeout_s, stop);
   if (got.empty()) return std::nullopt;
   const msg::Scenario& m = got.back();
   ScenarioInfo info;
@@ -68,8 +68,8 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
   if (!info) {
     out.exit_code = stop ? kExitSuccess : kExitPeerLost;
     if (!stop)
-      spdlog::error("no scenario on domain {} within {:.0f} s: is roundup-world running on this domain?",
-                    spec.domain, spec.timeout_s);
+      spdlog::error("no scenario on domain {} within {:.0f} s: is roundup-world running on this domain?", spec.domain,
+                    spec.timeout_s);
     return out;
   }
   const Params& p = info->params;
@@ -78,8 +78,8 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
   });
   if (!in_roster) {
     if (spec.role == Role::Mission)
-      spdlog::error("uav {} is not a mission UAV of scenario '{}' (it has mission UAVs {}..{})", spec.uav_id,
-                    p.name, mission_id(0), mission_id(p.uav.count - 1));
+      spdlog::error("uav {} is not a mission UAV of scenario '{}' (it has mission UAVs {}..{})", spec.uav_id, p.name,
+                    mission_id(0), mission_id(p.uav.count - 1));
     else
       spdlog::error("uav {} is not a target of scenario '{}' (it has targets {}..{})", spec.uav_id, p.name,
                     target_id(0), target_id(p.target.count - 1));
@@ -87,15 +87,14 @@ Joined join_run(Node& node, fdds::DataReader* scenario_r, fdds::DataWriter* comm
     return out;
   }
   const double left = spec.timeout_s - std::chrono::duration<double>(steady::now() - t_start).count();
-  if (!wait_until(node, [&] { return spec.discovered(*info); }, left, stop)) {
+  if (!wait_until(
+          node, [&] { return spec.discovered(*info); }, left, stop)) {
     out.exit_code = stop ? kExitSuccess : kExitPeerLost;
-    if (!stop)
-      spdlog::error("discovery incomplete after {:.0f} s: {}", spec.timeout_s, spec.missing(*info));
+    if (!stop) spdlog::error("discovery incomplete after {:.0f} s: {}", spec.timeout_s, spec.missing(*info));
     return out;
   }
-  spdlog::info("scenario '{}' (seed {}, {} clock, method {}); every peer discovered in {:.3f} s", p.name,
-               p.seed, to_string(p.clock), to_string(p.method),
-               std::chrono::duration<double>(steady::now() - t_start).count());
+  spdlog::info("scenario '{}' (seed {}, {} clock, method {}); every peer discovered in {:.3f} s", p.name, p.seed,
+               to_string(p.clock), to_string(p.method), std::chrono::duration<double>(steady::now() - t_start).count());
   msg::Command hello = to_msg(Command{spec.uav_id, kHelloTick, 0.0, 0.0});
   command_w->write(&hello);
   // The world keeps a set of hellos and ignores tick -1 once running, so a
@@ -122,9 +121,10 @@ bool StillHere::on_clock(int64_t tick, const std::vector<int>& live, clock::time
   if (!was_live_) return false;
   stale_through_ = tick;
   if (!asking_) {
-    spdlog::warn("tick {}: the world declared this UAV lost, but its process runs (it had stalled); "
-                 "saying it is still here until it is taken back",
-                 tick);
+    spdlog::warn(
+        "tick {}: the world declared this UAV lost, but its process runs (it had stalled); "
+        "saying it is still here until it is taken back",
+        tick);
     asking_ = true;
     last_sent_ = now;
     return true;
@@ -145,31 +145,36 @@ bool StallWatch::past_lease(clock::time_point now) {
   started_ = true;
   last_ = now;
   if (gap_s_ < lease_s_) return false;
-  spdlog::warn("this process did not run for {:.1f} s (stopped, or starved of CPU), longer than its participant "
-               "lease ({:.1f} s): the other processes have dropped it",
-               gap_s_, lease_s_);
+  spdlog::warn(
+      "this process did not run for {:.1f} s (stopped, or starved of CPU), longer than its participant "
+      "lease ({:.1f} s): the other processes have dropped it",
+      gap_s_, lease_s_);
   return true;
 }
 
-std::string uav_participant(int uav_id) {
-  return participant_name(is_target_id(uav_id) ? "target" : "agent", uav_id);
-}
+std::string uav_participant(int uav_id) { return participant_name(is_target_id(uav_id) ? "target" : "agent", uav_id); }
 
 bool accept_sample(const Node& node, RejectLog& log, const char* topic, Reject content, int uav_id,
                    const fdds::InstanceHandle_t& from, const std::string& expected) {
   Reject r = content;
   if (r == Reject::Ok) {
     switch (node.check_source(from, expected)) {
-      case SourceCheck::Ok: return true;
-      case SourceCheck::Duplicate: r = Reject::DuplicateId; break;
-      case SourceCheck::Foreign: r = Reject::ForeignSource; break;
+      case SourceCheck::Ok:
+        return true;
+      case SourceCheck::Duplicate:
+        r = Reject::DuplicateId;
+        break;
+      case SourceCheck::Foreign:
+        r = Reject::ForeignSource;
+        break;
     }
   }
   const std::string source = node.source_name(from);
   if (log.add(topic, r, source))
-    spdlog::warn("rejected a {} sample (uav {}) from {}: {}; further rejections from this source are "
-                 "counted, not logged",
-                 topic, uav_id, source, to_string(r));
+    spdlog::warn(
+        "rejected a {} sample (uav {}) from {}: {}; further rejections from this source are "
+        "counted, not logged",
+        topic, uav_id, source, to_string(r));
   return false;
 }
 

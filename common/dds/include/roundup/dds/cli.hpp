@@ -7,17 +7,16 @@
 
 #include <CLI/CLI.hpp>
 
-#include "roundup/common/process.hpp"
+#include "roundup/dds/process.hpp"
 
 namespace roundup {
 
 /// --profile FILE: a Fast DDS XML profile file (deploy/qos/), exported as
-/// FASTRTPS_DEFAULT_PROFILES_FILE so that the participant (dds_node.cpp,
+/// FASTRTPS_DEFAULT_PROFILES_FILE so that the participant (dds/src/node.cpp,
 /// participant_qos) and any process this one spawns load it.
 inline void add_profile_option(CLI::App& app) {
   app.add_option_function<std::string>(
-         "--profile",
-         [](const std::string& file) { setenv("FASTRTPS_DEFAULT_PROFILES_FILE", file.c_str(), 1); },
+         "--profile", [](const std::string& file) { setenv("FASTRTPS_DEFAULT_PROFILES_FILE", file.c_str(), 1); },
          "Fast DDS XML profile file (deploy/qos/*.xml; default: $FASTRTPS_DEFAULT_PROFILES_FILE)")
       ->check(CLI::ExistingFile);
 }

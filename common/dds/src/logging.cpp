@@ -1,4 +1,4 @@
-#include "roundup/common/logging.hpp"
+#include "roundup/dds/logging.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 

@@ -64,7 +64,9 @@ class Fnv1a {
     }
   }
   template <class T>
-  void add(const T& v) { add_bytes(&v, sizeof(T)); }
+  void add(const T& v) {
+    add_bytes(&v, sizeof(T));
+  }
   uint64_t value() const { return h_; }
 
  private:

@@ -1,9 +1,9 @@
 // The Fast DDS layer every roundup process shares: one participant with a
-// short lease (loss of a peer is seen in about 1-2 s, see DESIGN.md "Fast
-// DDS 2.9.1 facts"), the nine topics of DESIGN.md with their QoS, typed
-// writers and readers, a WaitSet with a shutdown guard condition, and
+// short lease (loss of a peer is seen in about 1-2 s, docs/design.md
+// "Start-up, loss and rejoin"), the topics with their QoS (topics.hpp),
+// typed writers and readers, a WaitSet with a shutdown guard condition, and
 // peer-discovery callbacks. Each process core stays free of DDS; its node
-// converts with dds_convert.hpp.
+// converts with roundup/dds/convert.hpp.
 #pragma once
 
 #include <atomic>
@@ -30,17 +30,12 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/common/GuidPrefix_t.hpp>
 
+#include "roundup/dds/participant.hpp"
+#include "roundup/dds/topics.hpp"
+
 namespace roundup::dds {
 
 namespace fdds = eprosima::fastdds::dds;
-
-/// The topics of DESIGN.md ("Topics").
-enum class TopicKind { Scenario, Clock, Sensor, Command, State, Perception, Claim, Bid, Event, Status };
-
-/// "roundup/scenario", ...
-const char* topic_name(TopicKind k);
-/// Every topic, in DESIGN.md's order.
-const std::vector<TopicKind>& all_topics();
 
 /// Who wrote a sample (Node::check_source).
 enum class SourceCheck {
@@ -56,54 +51,6 @@ struct PeerEvent {
   std::string name;
 };
 
-/// A topic's type name and the QoS every roundup endpoint of it uses
-/// (DESIGN.md "Topics"), for tools that make their own endpoints.
-struct TopicInfo {
-  const char* name;        ///< "roundup/state"
-  std::string type_name;   ///< registered type name, "roundup::msg::State"
-  bool keyed;              ///< keyed by uav_id
-  bool reliable;
-  bool transient_local;
-  bool keep_all;
-  int depth;               ///< writer history depth per instance (keep-last)
-  int reader_depth;        ///< reader history depth per instance (keep-last)
-  double deadline_s;       ///< Deadline QoS period, 0 = none
-};
-TopicInfo topic_info(TopicKind k);
-/// The topic kind of "roundup/state" or "state"; false if there is none.
-bool topic_kind_from_name(const std::string& name, TopicKind& k);
-/// A new type support of topic k's type (register it before use).
-fdds::TypeSupport make_type_support(TopicKind k);
-
-struct NodeOptions {
-  int domain = 0;
-  std::string name;            ///< participant name, e.g. "roundup-agent-3"
-  double lease_s = 1.5;        ///< participant lease duration
-  int max_uavs = 256;          ///< sizes keyed readers' resource limits
-  uint32_t shm_segment_bytes = 2u << 20;  ///< shared-memory segment per participant (see dds_node.cpp)
-};
-
-/// From now on, every participant this process creates uses UDPv4 only, as
-/// with ROUNDUP_DDS_TRANSPORT=udp (transports of an XML profile are left
-/// alone). For a process that starts again after a
-/// stall past its lease (kRunAgain, process.hpp): the peers' shared-memory
-/// transport still holds its old port, filled while it stalled, and a new
-/// participant that gets the same port number may never hear them.
-void use_udp_only();
-
-/// The participant QoS of every roundup process: the factory's default
-/// (from the Fast DDS XML profile, if one is loaded: --profile FILE or
-/// FASTRTPS_DEFAULT_PROFILES_FILE) with our name, short lease and initial
-/// announcements. Throws std::invalid_argument naming the file if the
-/// profile cannot be loaded.
-fdds::DomainParticipantQos participant_qos(const NodeOptions& opt);
-
-/// The DDS partition of one UAV's samples on a partitioned() topic.
-std::string uav_partition(int id);
-/// Topics whose samples go to one UAV only (roundup/sensor): written by
-/// Node::writer(k, id) into uav_partition(id); tools read them in "*".
-bool partitioned(TopicKind k);
-
 /// Owns a DomainParticipant and everything in it.
 class Node : public fdds::DomainParticipantListener {
  public:
@@ -112,7 +59,7 @@ class Node : public fdds::DomainParticipantListener {
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
-  /// A writer for topic k with DESIGN.md's QoS (created once; cached).
+  /// A writer for topic k with the topic's QoS (created once; cached).
   fdds::DataWriter* writer(TopicKind k);
   /// A writer for topic k in the partition of one UAV ("uav_<id>"): it
   /// reaches only that UAV's reader(k, id) and readers of every partition
@@ -177,7 +124,6 @@ class Node : public fdds::DomainParticipantListener {
   std::map<std::pair<TopicKind, int>, fdds::DataWriter*> partition_writers_;
   std::map<int, fdds::Publisher*> partition_publishers_;
   std::map<int, fdds::Subscriber*> partition_subscribers_;
-  fdds::DataWriterQos writer_qos(TopicKind k) const;
   std::vector<fdds::DataReader*> readers_;
   fdds::WaitSet waitset_;
   fdds::GuardCondition guard_;
@@ -185,9 +131,9 @@ class Node : public fdds::DomainParticipantListener {
   std::vector<PeerEvent> peer_events_;
   std::map<std::string, int> peers_;  // name -> count of live participants with it
   using Prefix = eprosima::fastrtps::rtps::GuidPrefix_t;
-  std::map<Prefix, std::string> name_of_;                // live participant -> its name
-  std::map<std::string, std::vector<Prefix>> by_name_;   // name -> participants, in discovery order
-  std::set<Prefix> dropped_;                             // of those, the ones whose lease expired
+  std::map<Prefix, std::string> name_of_;               // live participant -> its name
+  std::map<std::string, std::vector<Prefix>> by_name_;  // name -> participants, in discovery order
+  std::set<Prefix> dropped_;                            // of those, the ones whose lease expired
   std::atomic<uint64_t> written_{0};
 };
 
@@ -248,11 +194,5 @@ std::size_t take_all(fdds::DataReader* r, std::vector<T>& out, std::vector<fdds:
 /// Number of remote + local endpoints matched with a writer / reader.
 int matched(fdds::DataWriter* w);
 int matched(fdds::DataReader* r);
-
-/// The participant name of a process: "roundup-world", "roundup-agent-3",
-/// "roundup-target-101", "roundup-launch".
-std::string participant_name(const std::string& role, int id = -1);
-/// Parse "roundup-agent-3" -> (agent, 3); false if it is not one of ours.
-bool parse_participant_name(const std::string& name, std::string& role, int& id);
 
 }  // namespace roundup::dds

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "roundup/common/dds_node.hpp"
 #include "roundup/common/messages.hpp"
 #include "roundup/common/params.hpp"
 #include "roundup/common/validate.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace roundup::msg {
 class Scenario;
@@ -33,13 +33,12 @@ msg::Scenario to_msg(const ScenarioInfo& s);
 
 /// Wait (WaitSet, no polling) for the scenario on `reader`; nullopt on
 /// timeout or stop. Throws ScenarioError if its text does not validate.
-std::optional<ScenarioInfo> wait_for_scenario(Node& node, fdds::DataReader* reader,
-                                              double timeout_s, const std::atomic<bool>& stop);
+std::optional<ScenarioInfo> wait_for_scenario(Node& node, fdds::DataReader* reader, double timeout_s,
+                                              const std::atomic<bool>& stop);
 
 /// Wait until `ready()` holds, `stop` is set or `timeout_s` passes (node
 /// events wake it). Returns ready().
-bool wait_until(Node& node, const std::function<bool()>& ready, double timeout_s,
-                const std::atomic<bool>& stop);
+bool wait_until(Node& node, const std::function<bool()>& ready, double timeout_s, const std::atomic<bool>& stop);
 
 /// What a UAV process needs to join a run, and the outcome of joining.
 struct JoinSpec {
@@ -110,11 +109,11 @@ class StillHere {
 /// machine) has been dropped by every other process. When it runs again,
 /// Fast DDS 2.9.1 rediscovers its participant but, in most of our runs,
 /// never matches its endpoints again, so it would not even get the clock
-/// that tells it it is lost (docs/design-notes.md, "Stalled, then running
-/// again"). The main loop, which wakes at least every 0.1 s, calls
-/// past_lease() once per pass; when the time since the previous pass
-/// reached the lease, the process logs it and starts again with a new
-/// participant (kRunAgain, process.hpp). A shorter stall is StillHere's.
+/// that tells it it is lost (docs/design.md "Start-up, loss and rejoin").
+/// The main loop, which wakes at least every 0.1 s, calls past_lease() once
+/// per pass; when the time since the previous pass reached the lease, the
+/// process logs it and starts again with a new participant (kRunAgain,
+/// process.hpp). A shorter stall is StillHere's.
 class StallWatch {
  public:
   using clock = std::chrono::steady_clock;
@@ -142,5 +141,37 @@ bool accept_sample(const Node& node, RejectLog& log, const char* topic, Reject c
 /// The participant a UAV's samples must come from: "roundup-agent-N" or
 /// "roundup-target-N".
 std::string uav_participant(int uav_id);
+
+/// One sample after the content check at the edge: the value the node goes
+/// on with, validate()'s verdict, the UAV it speaks for (-1 for none) and
+/// the participant that may write it.
+template <class T>
+struct Checked {
+  T value;
+  Reject content;
+  int uav_id;
+  std::string writer;
+};
+
+/// Takes every sample waiting on `reader`; `check(sample)` turns each into
+/// a Checked, accept_sample() checks content and writer, and the accepted
+/// ones go to `use(value, writer handle)` in the order they were taken.
+/// Every node reads its topics through this one function. Returns the
+/// number of samples taken, accepted or not.
+template <class Msg, class Check, class Use>
+std::size_t take_checked(fdds::DataReader* reader, const Node& node, RejectLog& log, const char* topic, Check&& check,
+                         Use&& use) {
+  std::size_t n = 0;
+  Msg sample;
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    ++n;
+    auto c = check(static_cast<const Msg&>(sample));
+    if (accept_sample(node, log, topic, c.content, c.uav_id, info.publication_handle, c.writer))
+      use(std::move(c.value), info.publication_handle);
+  }
+  return n;
+}
 
 }  // namespace roundup::dds

@@ -8,17 +8,28 @@ namespace roundup {
 
 const char* to_string(Reject r) {
   switch (r) {
-    case Reject::Ok: return "ok";
-    case Reject::NotFinite: return "not_finite";
-    case Reject::OutOfArena: return "out_of_arena";
-    case Reject::UnknownId: return "unknown_id";
-    case Reject::WrongRole: return "wrong_role";
-    case Reject::DuplicateId: return "duplicate_id";
-    case Reject::ForeignSource: return "foreign_source";
-    case Reject::StaleTick: return "stale_tick";
-    case Reject::FutureTick: return "future_tick";
-    case Reject::Oversized: return "oversized";
-    case Reject::OutOfRange: return "out_of_range";
+    case Reject::Ok:
+      return "ok";
+    case Reject::NotFinite:
+      return "not_finite";
+    case Reject::OutOfArena:
+      return "out_of_arena";
+    case Reject::UnknownId:
+      return "unknown_id";
+    case Reject::WrongRole:
+      return "wrong_role";
+    case Reject::DuplicateId:
+      return "duplicate_id";
+    case Reject::ForeignSource:
+      return "foreign_source";
+    case Reject::StaleTick:
+      return "stale_tick";
+    case Reject::FutureTick:
+      return "future_tick";
+    case Reject::Oversized:
+      return "oversized";
+    case Reject::OutOfRange:
+      return "out_of_range";
   }
   return "unknown";
 }
@@ -36,8 +47,8 @@ Edge Edge::from(const Params& p, const std::vector<RosterEntry>& roster) {
 }
 
 bool Edge::role_of(int id, Role& role) const {
-  const auto it = std::lower_bound(roster.begin(), roster.end(), id,
-                                   [](const RosterEntry& a, int v) { return a.uav_id < v; });
+  const auto it =
+      std::lower_bound(roster.begin(), roster.end(), id, [](const RosterEntry& a, int v) { return a.uav_id < v; });
   if (it == roster.end() || it->uav_id != id) return false;
   role = it->role;
   return true;
@@ -56,8 +67,7 @@ bool is_finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y
 
 Reject position(const Vec2& v, const Edge& e) {
   if (!is_finite(v)) return Reject::NotFinite;
-  if (v.x() < -e.margin || v.y() < -e.margin || v.x() > e.arena_width + e.margin ||
-      v.y() > e.arena_height + e.margin)
+  if (v.x() < -e.margin || v.y() < -e.margin || v.x() > e.arena_width + e.margin || v.y() > e.arena_height + e.margin)
     return Reject::OutOfArena;
   return Reject::Ok;
 }
@@ -124,6 +134,44 @@ Reject validate(const Bid& b, const Edge& e) {
   return tick_window(b.tick, e);
 }
 
+namespace {
+
+// A claim in short: the same checks as the claim's.
+Reject claim_summary(const ClaimSummary& c, const Edge& e) {
+  ROUNDUP_CHECK(is_finite(c.cost), Reject::NotFinite);
+  if (c.target_id != -1)
+    if (Reject r = id_role(c.target_id, Role::Target, e); r != Reject::Ok) return r;
+  if (c.cluster != -1)
+    if (Reject r = id_role(c.cluster, Role::Target, e); r != Reject::Ok) return r;
+  ROUNDUP_CHECK(c.slot >= -1 && c.slot < 256, Reject::OutOfRange);
+  return Reject::Ok;
+}
+
+// What a perception relays: one entry per roster UAV and target at most,
+// none newer than the perception itself (older ones are the relay's point).
+Reject relayed(const Perception& p, const Edge& e) {
+  ROUNDUP_CHECK(p.relayed_uavs.size() <= static_cast<std::size_t>(e.mission_count), Reject::Oversized);
+  ROUNDUP_CHECK(p.relayed_tracks.size() <= static_cast<std::size_t>(e.target_count), Reject::Oversized);
+  for (const auto& u : p.relayed_uavs) {
+    if (Reject r = id_role(u.uav_id, Role::Mission, e); r != Reject::Ok) return r;
+    ROUNDUP_CHECK(u.tick <= p.tick, Reject::FutureTick);
+    ROUNDUP_CHECK(u.hops >= 0 && u.hops <= e.mission_count, Reject::OutOfRange);
+    ROUNDUP_CHECK(is_finite(u.heading), Reject::NotFinite);
+    if (Reject r = position(u.position, e); r != Reject::Ok) return r;
+    if (Reject r = claim_summary(u.claim, e); r != Reject::Ok) return r;
+  }
+  for (const auto& t : p.relayed_tracks) {
+    if (Reject r = id_role(t.source, Role::Mission, e); r != Reject::Ok) return r;
+    if (Reject r = id_role(t.observation.target_id, Role::Target, e); r != Reject::Ok) return r;
+    ROUNDUP_CHECK(t.observation.stamp_tick <= p.tick, Reject::FutureTick);
+    ROUNDUP_CHECK(is_finite(t.observation.velocity), Reject::NotFinite);
+    if (Reject r = position(t.observation.position, e); r != Reject::Ok) return r;
+  }
+  return Reject::Ok;
+}
+
+}  // namespace
+
 Reject validate(const Perception& p, const Edge& e) {
   if (Reject r = id_role(p.uav_id, Role::Mission, e); r != Reject::Ok) return r;
   ROUNDUP_CHECK(is_finite(p.heading), Reject::NotFinite);
@@ -136,13 +184,8 @@ Reject validate(const Perception& p, const Edge& e) {
     ROUNDUP_CHECK(t.stamp_tick <= p.tick, Reject::FutureTick);
     ROUNDUP_CHECK(t.stamp_tick >= p.tick - e.behind, Reject::StaleTick);
   }
-  // Its claim in short: the same checks as the claim's.
-  ROUNDUP_CHECK(is_finite(p.claim.cost), Reject::NotFinite);
-  if (p.claim.target_id != -1)
-    if (Reject r = id_role(p.claim.target_id, Role::Target, e); r != Reject::Ok) return r;
-  if (p.claim.cluster != -1)
-    if (Reject r = id_role(p.claim.cluster, Role::Target, e); r != Reject::Ok) return r;
-  ROUNDUP_CHECK(p.claim.slot >= -1 && p.claim.slot < 256, Reject::OutOfRange);
+  if (Reject r = claim_summary(p.claim, e); r != Reject::Ok) return r;
+  if (Reject r = relayed(p, e); r != Reject::Ok) return r;
   return tick_window(p.tick, e);
 }
 
@@ -157,8 +200,7 @@ Reject validate(const SensorFrame& f, int own_id, const Edge& e) {
   ROUNDUP_CHECK(f.obstacles.size() <= static_cast<std::size_t>(e.obstacle_count), Reject::Oversized);
   for (const auto* list : {&f.targets, &f.uavs})
     for (const auto& d : *list) {
-      if (Reject r = id_role(d.uav_id, list == &f.targets ? Role::Target : Role::Mission, e); r != Reject::Ok)
-        return r;
+      if (Reject r = id_role(d.uav_id, list == &f.targets ? Role::Target : Role::Mission, e); r != Reject::Ok) return r;
       ROUNDUP_CHECK(d.uav_id != own_id, Reject::OutOfRange);
       ROUNDUP_CHECK(is_finite(d.velocity), Reject::NotFinite);
       if (Reject r = position(d.position, e); r != Reject::Ok) return r;

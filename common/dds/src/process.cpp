@@ -1,4 +1,4 @@
-#include "roundup/common/process.hpp"
+#include "roundup/dds/process.hpp"
 
 #include <pthread.h>
 #include <signal.h>

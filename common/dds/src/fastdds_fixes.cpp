@@ -13,9 +13,9 @@
 // live and the process aborts with SIGABRT. It is seen at the end of a run,
 // when every process leaves within milliseconds of the others (it aborted
 // the world of a CI run after it had written its outputs), and more often
-// the shorter the lease (we use 1.5 s, DESIGN.md). tests/system/test_fastdds_fixes.cpp
-// reproduces it with a 20 ms lease (about one 8 s run in three aborts
-// without this file).
+// the shorter the lease (we use 1.5 s, docs/design.md "Start-up, loss and
+// rejoin"). tests/system/test_fastdds_fixes.cpp reproduces it with a 20 ms
+// lease (about one 8 s run in three aborts without this file).
 //
 // The fix: this file defines the same member function, so the dynamic
 // linker resolves the library's calls (made through its PLT, the symbol is
@@ -27,7 +27,7 @@
 // compiled only against 2.9.x, whose layout it was checked on.
 // lease_check_fix_active() tells whether the replacement is the one in use.
 
-#include "roundup/common/fastdds_fixes.hpp"
+#include "roundup/dds/fastdds_fixes.hpp"
 
 #include <dlfcn.h>
 
@@ -57,9 +57,8 @@ void PDP::check_remote_participant_liveliness(ParticipantProxyData* remote) {
   // for its announced lease duration; otherwise check again when it would
   // expire.
   const auto now = std::chrono::steady_clock::now();
-  const auto expiry =
-      remote->last_received_message_tm() +
-      std::chrono::microseconds(TimeConv::Duration_t2MicroSecondsInt64(remote->m_leaseDuration));
+  const auto expiry = remote->last_received_message_tm() +
+                      std::chrono::microseconds(TimeConv::Duration_t2MicroSecondsInt64(remote->m_leaseDuration));
   if (now > expiry) {
     const GUID_t guid = remote->m_guid;  // copied: the proxy may be cleared once unlocked
     lock.unlock();
@@ -82,8 +81,7 @@ bool lease_check_fix_active() {
   // dynamic linker where that lookup lands: in the object that holds this
   // file's code (the executable), or in libfastrtps.
   void* resolved = dlsym(
-      RTLD_DEFAULT,
-      "_ZN8eprosima8fastrtps4rtps3PDP35check_remote_participant_livelinessEPNS1_20ParticipantProxyDataE");
+      RTLD_DEFAULT, "_ZN8eprosima8fastrtps4rtps3PDP35check_remote_participant_livelinessEPNS1_20ParticipantProxyDataE");
   Dl_info where_resolved{}, where_this{};
   if (resolved == nullptr || dladdr(resolved, &where_resolved) == 0 ||
       dladdr(reinterpret_cast<void*>(&lease_check_fix_active), &where_this) == 0)
@@ -100,7 +98,7 @@ bool warn_unless_lease_fix_active() {
     if (!a)
       spdlog::warn(
           "the fix for Fast DDS 2.9.1's lease-check race is not in effect in this process "
-          "(common/src/fastdds_fixes.cpp); it may abort when a peer leaves");
+          "(common/dds/src/fastdds_fixes.cpp); it may abort when a peer leaves");
     return a;
   }();
   return active;

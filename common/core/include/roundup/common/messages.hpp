@@ -1,6 +1,6 @@
 // Plain C++ mirrors of the IDL messages (idl/roundup.idl), used by the cores
 // so that world, agent and target logic never include DDS. The DDS layer
-// (common/include/roundup/common/dds_convert.hpp) converts between the two.
+// (common/dds/include/roundup/dds/convert.hpp) converts between the two.
 #pragma once
 
 #include <cstdint>
@@ -39,11 +39,11 @@ struct SensorFrame {
   int uav_id = 0;
   int64_t tick = 0;
   int64_t sim_time_ns = 0;
-  Vec2 position{0, 0};  ///< own position, noisy, m
-  double heading = 0;   ///< own heading, noisy, rad
-  double speed = 0;     ///< own speed, m/s
-  std::vector<Detection> targets;  ///< target UAVs within sensing range (never itself)
-  std::vector<Detection> uavs;     ///< mission UAVs within sensing range (never itself)
+  Vec2 position{0, 0};                       ///< own position, noisy, m
+  double heading = 0;                        ///< own heading, noisy, rad
+  double speed = 0;                          ///< own speed, m/s
+  std::vector<Detection> targets;            ///< target UAVs within sensing range (never itself)
+  std::vector<Detection> uavs;               ///< mission UAVs within sensing range (never itself)
   std::vector<ObstacleDetection> obstacles;  ///< obstacles whose surface is within range
 };
 
@@ -81,8 +81,27 @@ struct ClaimSummary {
   double cost = 0;
 };
 
+/// What a UAV knows of another pursuer (relay, uav.comm_range): from that
+/// pursuer's own perception of `tick`, `hops` radio hops away (0 = heard
+/// directly).
+struct RelayedUav {
+  int uav_id = 0;
+  int64_t tick = 0;
+  int hops = 0;
+  Vec2 position{0, 0};
+  double heading = 0;
+  ClaimSummary claim;
+};
+
+/// One target track as a pursuer (`source`) observed it, passed on.
+struct RelayedTrack {
+  int source = 0;
+  TargetObservation observation;
+};
+
 /// What one mission UAV perceives itself at a tick (not its fused picture),
-/// with its claim of that tick in short.
+/// with its claim of that tick in short, and (range- or loss-limited radio
+/// only, else empty) what it knows of the other pursuers and the targets.
 struct Perception {
   int uav_id = 0;
   int64_t tick = 0;
@@ -90,6 +109,8 @@ struct Perception {
   double heading = 0;
   std::vector<TargetObservation> targets;
   ClaimSummary claim;
+  std::vector<RelayedUav> relayed_uavs;      ///< ascending id, at most one per pursuer
+  std::vector<RelayedTrack> relayed_tracks;  ///< ascending target id, at most one per target
 };
 
 /// One mission UAV's allocation at a tick.
@@ -108,8 +129,8 @@ struct Claim {
   /// Slot conflicts of the previous period this UAV resolved by the rule
   /// (decision.cpp) in this allocation.
   uint32_t conflicts_resolved = 0;
-  uint32_t auction_round = 0;   ///< method auction: rounds since its layout began
-  uint64_t auction_bids = 0;    ///< method auction: bids this UAV placed so far
+  uint32_t auction_round = 0;  ///< method auction: rounds since its layout began
+  uint64_t auction_bids = 0;   ///< method auction: bids this UAV placed so far
   /// Explain: the cost of every candidate slot for this UAV (the cost
   /// matrix row it used), and why its target changed, if it did.
   struct SlotCost {
@@ -118,7 +139,7 @@ struct Claim {
     double cost = 0;
   };
   std::vector<SlotCost> candidates;
-  std::string change_reason;    ///< empty when the target did not change
+  std::string change_reason;  ///< empty when the target did not change
 };
 
 /// One slot's price in an auction.
@@ -132,11 +153,11 @@ struct SlotPrice {
 struct Bid {
   int uav_id = 0;
   int64_t tick = 0;
-  uint64_t layout = 0;      ///< digest of the slot layout the prices refer to
-  uint32_t round = 0;       ///< rounds since this layout's auction began
-  int cluster_key = -1;     ///< the slot it holds (-1 = none)
+  uint64_t layout = 0;   ///< digest of the slot layout the prices refer to
+  uint32_t round = 0;    ///< rounds since this layout's auction began
+  int cluster_key = -1;  ///< the slot it holds (-1 = none)
   int slot = -1;
-  double price = 0;         ///< what it paid for it
+  double price = 0;               ///< what it paid for it
   std::vector<SlotPrice> prices;  ///< its view of every slot's price
 };
 

@@ -3,6 +3,10 @@
 add_library(roundup_allocator STATIC
   src/assignment.cpp
   src/allocation.cpp
+  src/clustering.cpp
+  src/slot_problem.cpp
+  src/hungarian.cpp
+  src/greedy.cpp
   src/auction.cpp
   src/fusion.cpp)
 target_include_directories(roundup_allocator PUBLIC include)

@@ -36,16 +36,13 @@ struct Lap {
   const double* row(Index i) const { return c + i * cols; }
 };
 
-/// Square, all entries finite: the initialisation of Jonker & Volgenant
-/// (1987) - column reduction, reduction transfer and two passes of
-/// augmenting row reduction. It leaves only a few free rows for the
-/// expensive shortest-path phase. Returns the free rows.
-std::vector<int> jv_initialise(Lap& s) {
+/// Column reduction (JV 1987): v_j = min_i c(i, j) (first row on ties),
+/// computed row by row for the cache; then each column goes to its argmin
+/// row if that row is still free, scanning columns backwards as JV do.
+/// Returns how many columns each row was the argmin of.
+std::vector<int> column_reduction(Lap& s) {
   const Index n = s.rows;
   std::vector<int> matches(n, 0);
-  // Column reduction: v_j = min_i c(i, j) (first row on ties), computed
-  // row by row for the cache; then each column goes to its argmin row if
-  // that row is still free, scanning columns backwards as JV do.
   std::vector<Index> argmin(n, 0);
   std::copy(s.c, s.c + n, s.v.begin());
   for (Index i = 1; i < n; ++i) {
@@ -72,7 +69,13 @@ std::vector<int> jv_initialise(Lap& s) {
       s.row4col[jj] = -1;
     }
   }
-  // Reduction transfer: a row matched once passes its slack to its column.
+  return matches;
+}
+
+/// Reduction transfer: a row matched once passes its slack to its column.
+/// Returns the rows left free.
+std::vector<int> reduction_transfer(Lap& s, const std::vector<int>& matches) {
+  const Index n = s.rows;
   std::vector<int> free_rows;
   for (Index i = 0; i < n; ++i) {
     if (matches[i] == 0) {
@@ -87,67 +90,81 @@ std::vector<int> jv_initialise(Lap& s) {
       if (n > 1) s.v[j1] -= m;
     }
   }
+  return free_rows;
+}
+
+/// One pass of augmenting row reduction over the free rows `todo`, at most
+/// `budget` steps; returns the rows still free for the next pass.
+std::vector<int> augmenting_row_reduction(Lap& s, std::vector<int> todo, std::size_t& budget) {
+  const Index n = s.rows;
+  std::vector<int> free_rows;
+  Index k = 0;
+  while (k < todo.size()) {
+    const auto i = static_cast<Index>(todo[k++]);
+    if (budget == 0) {
+      free_rows.push_back(static_cast<int>(i));
+      continue;
+    }
+    --budget;
+    const double* ci = s.row(i);
+    double umin = ci[0] - s.v[0];
+    double usubmin = kInf;
+    Index j1 = 0;
+    Index j2 = 0;
+    for (Index j = 1; j < n; ++j) {
+      const double h = ci[j] - s.v[j];
+      if (h < usubmin) {
+        if (h >= umin) {
+          usubmin = h;
+          j2 = j;
+        } else {
+          usubmin = umin;
+          umin = h;
+          j2 = j1;
+          j1 = j;
+        }
+      }
+    }
+    int i0 = s.row4col[j1];
+    // Lower v(j1) so that j1 and j2 tie for row i (only if that is a real,
+    // representable decrease).
+    const double lowered = usubmin < kInf ? s.v[j1] - (usubmin - umin) : s.v[j1];
+    const bool strict = umin < usubmin && lowered < s.v[j1];
+    if (strict) {
+      s.v[j1] = lowered;
+    } else if (i0 >= 0) {
+      j1 = j2;  // tie: take the second column instead of displacing
+      i0 = s.row4col[j1];
+    }
+    if (s.col4row[i] >= 0) s.row4col[static_cast<Index>(s.col4row[i])] = -1;
+    s.col4row[i] = static_cast<int>(j1);
+    s.row4col[j1] = static_cast<int>(i);
+    if (i0 >= 0) {
+      s.col4row[static_cast<Index>(i0)] = -1;
+      if (strict) {
+        todo[--k] = i0;  // reconsider at once
+      } else {
+        free_rows.push_back(i0);  // next pass
+      }
+    }
+  }
+  return free_rows;
+}
+
+/// Square, all entries finite: the initialisation of Jonker & Volgenant
+/// (1987) - column reduction, reduction transfer and two passes of
+/// augmenting row reduction. It leaves only a few free rows for the
+/// expensive shortest-path phase. Returns the free rows.
+std::vector<int> jv_initialise(Lap& s) {
+  std::vector<int> free_rows = reduction_transfer(s, column_reduction(s));
   // Augmenting row reduction, two passes. Each step costs a full row scan,
   // so the steps are budgeted: on random dense 1000x1000 about 4n steps
   // leave ~2% of the rows free and minimise the total time (more steps cost
   // more than the shortest paths they save). The budget also guards against
   // the floating-point case where price decreases stop making progress. Rows
   // left over simply go to the shortest-path phase, which is exact anyway.
-  std::size_t budget = 4 * n + 64;
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<int> todo;
-    todo.swap(free_rows);
-    Index k = 0;
-    while (k < todo.size()) {
-      const auto i = static_cast<Index>(todo[k++]);
-      if (budget == 0) {
-        free_rows.push_back(static_cast<int>(i));
-        continue;
-      }
-      --budget;
-      const double* ci = s.row(i);
-      double umin = ci[0] - s.v[0];
-      double usubmin = kInf;
-      Index j1 = 0;
-      Index j2 = 0;
-      for (Index j = 1; j < n; ++j) {
-        const double h = ci[j] - s.v[j];
-        if (h < usubmin) {
-          if (h >= umin) {
-            usubmin = h;
-            j2 = j;
-          } else {
-            usubmin = umin;
-            umin = h;
-            j2 = j1;
-            j1 = j;
-          }
-        }
-      }
-      int i0 = s.row4col[j1];
-      // Lower v(j1) so that j1 and j2 tie for row i (only if that is a real,
-      // representable decrease).
-      const double lowered = usubmin < kInf ? s.v[j1] - (usubmin - umin) : s.v[j1];
-      const bool strict = umin < usubmin && lowered < s.v[j1];
-      if (strict) {
-        s.v[j1] = lowered;
-      } else if (i0 >= 0) {
-        j1 = j2;  // tie: take the second column instead of displacing
-        i0 = s.row4col[j1];
-      }
-      if (s.col4row[i] >= 0) s.row4col[static_cast<Index>(s.col4row[i])] = -1;
-      s.col4row[i] = static_cast<int>(j1);
-      s.row4col[j1] = static_cast<int>(i);
-      if (i0 >= 0) {
-        s.col4row[static_cast<Index>(i0)] = -1;
-        if (strict) {
-          todo[--k] = i0;  // reconsider at once
-        } else {
-          free_rows.push_back(i0);  // next pass
-        }
-      }
-    }
-  }
+  std::size_t budget = 4 * s.rows + 64;
+  for (int pass = 0; pass < 2; ++pass) free_rows = augmenting_row_reduction(s, std::move(free_rows), budget);
   return free_rows;
 }
 
@@ -186,8 +203,7 @@ std::vector<int> greedy_initialise(Lap& s) {
 /// finite distance, the free row and the rows matched so far cannot all be
 /// matched over finite entries (no augmenting path, Berge), so no feasible
 /// complete assignment exists.
-void augment(Lap& s, Index free_row, std::vector<double>& d, std::vector<int>& pred,
-             std::vector<Index>& collist) {
+void augment(Lap& s, Index free_row, std::vector<double>& d, std::vector<int>& pred, std::vector<Index>& collist) {
   const Index n = s.cols;
   const double* cf = s.row(free_row);
   for (Index j = 0; j < n; ++j) {
@@ -218,8 +234,7 @@ void augment(Lap& s, Index free_row, std::vector<double>& d, std::vector<int>& p
         }
       }
       if (!(mind < kInf)) {
-        throw std::runtime_error(
-            "no feasible assignment (no complete matching over finite cost entries)");
+        throw std::runtime_error("no feasible assignment (no complete matching over finite cost entries)");
       }
       for (Index k = low; k < up; ++k) {
         if (s.row4col[collist[k]] < 0) {
@@ -269,11 +284,9 @@ void augment(Lap& s, Index free_row, std::vector<double>& d, std::vector<int>& p
 }
 
 /// Solves a rows x cols problem (rows <= cols, rows > 0) given row-major.
-std::vector<int> solve_row_major(const std::vector<double>& c, int rows, int cols,
-                                 bool all_finite) {
+std::vector<int> solve_row_major(const std::vector<double>& c, int rows, int cols, bool all_finite) {
   Lap s(c, static_cast<Index>(rows), static_cast<Index>(cols));
-  const std::vector<int> free_rows =
-      (rows == cols && all_finite) ? jv_initialise(s) : greedy_initialise(s);
+  const std::vector<int> free_rows = (rows == cols && all_finite) ? jv_initialise(s) : greedy_initialise(s);
   std::vector<double> d(s.cols);
   std::vector<int> pred(s.cols);
   std::vector<Index> collist(s.cols);
@@ -318,8 +331,7 @@ std::vector<int> solve_assignment(const Eigen::MatrixXd& cost) {
     std::vector<double> c(size);
     for (int i = 0; i < rows; ++i) {
       for (int j = 0; j < cols; ++j) {
-        c[static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) +
-          static_cast<std::size_t>(j)] = cost(i, j);
+        c[static_cast<std::size_t>(i) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(j)] = cost(i, j);
       }
     }
     return solve_row_major(c, rows, cols, all_finite);

@@ -17,40 +17,34 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 AuctionBidder::AuctionBidder(int uav_id, const AuctionParams& params)
     : id_(uav_id), params_(params), eps_(params.epsilon) {}
 
-BidMessage AuctionBidder::round(const SlotProblem& pr, const std::vector<BidMessage>& peers,
-                                int64_t tick) {
-  const uint64_t layout = pr.layout_digest();
+void AuctionBidder::start_layout(const SlotProblem& pr, uint64_t layout) {
+  // A new layout (clusters or capacities changed): a new auction, warm
+  // started - a slot (cluster key, index) that is still there keeps its
+  // price, and its holder keeps it. Sensing noise near R_form flips the
+  // layout back and forth; a cold start each time made long price wars.
   const auto ns = static_cast<int>(pr.slots.size());
-  if (!has_layout_ || layout != layout_ || static_cast<int>(price_.size()) != ns) {
-    // A new layout (clusters or capacities changed): a new auction, warm
-    // started - a slot (cluster key, index) that is still there keeps its
-    // price, and its holder keeps it. Sensing noise near R_form flips the
-    // layout back and forth; a cold start each time made price wars of ~20
-    // rounds every few seconds.
-    std::vector<double> price(static_cast<std::size_t>(ns), 0.0);
-    int held = -1;
-    for (std::size_t j = 0; j < keys_.size() && j < price_.size(); ++j) {
-      const int nj = pr.column(keys_[j].first, keys_[j].second);
-      if (nj < 0) continue;
-      price[static_cast<std::size_t>(nj)] = price_[j];
-      if (static_cast<int>(j) == held_) held = nj;
-    }
-    has_layout_ = true;
-    layout_ = layout;
-    price_ = std::move(price);
-    held_ = held;
-    if (held_ < 0) held_price_ = 0;
-    round_ = 0;
-    quiet_since_ = 0;
-    eps_ = params_.epsilon;
+  std::vector<double> price(static_cast<std::size_t>(ns), 0.0);
+  int held = -1;
+  for (std::size_t j = 0; j < keys_.size() && j < price_.size(); ++j) {
+    const int nj = pr.column(keys_[j].first, keys_[j].second);
+    if (nj < 0) continue;
+    price[static_cast<std::size_t>(nj)] = price_[j];
+    if (static_cast<int>(j) == held_) held = nj;
   }
-  ++round_;
-  keys_.clear();
-  for (const Slot& s : pr.slots)
-    keys_.emplace_back(pr.frame.clusters[static_cast<std::size_t>(s.cluster)].key(), s.index);
+  has_layout_ = true;
+  layout_ = layout;
+  price_ = std::move(price);
+  held_ = held;
+  if (held_ < 0) held_price_ = 0;
+  round_ = 0;
+  quiet_since_ = 0;
+  eps_ = params_.epsilon;
+}
 
+void AuctionBidder::merge_peers(const SlotProblem& pr, const std::vector<BidMessage>& peers) {
   // Max-consensus on the prices, and who holds what according to the
   // holders' own last bids: highest price wins, ties the lower id.
+  const auto ns = static_cast<int>(pr.slots.size());
   std::vector<double> top(static_cast<std::size_t>(ns), -kInf);
   holder_.assign(static_cast<std::size_t>(ns), -1);
   const auto consider = [&](int uav, int j, double price) {
@@ -76,55 +70,60 @@ BidMessage AuctionBidder::round(const SlotProblem& pr, const std::vector<BidMess
     }
   }
   if (held_ >= 0) consider(id_, held_, held_price_);
+}
 
+bool AuctionBidder::bid(const SlotProblem& pr) {
+  const auto ns = static_cast<int>(pr.slots.size());
   bool active = false;
   if (held_ >= 0 && holder_[static_cast<std::size_t>(held_)] != id_) {
     held_ = -1;  // outbid
     active = true;
   }
   const int me = pr.row(id_);
-  if (me >= 0 && ns > 0) {
-    // Net value of each slot for this UAV: -cost - price (its own row only).
-    int j1 = -1;
-    double v1 = -kInf, v2 = -kInf;
-    for (int j = 0; j < ns; ++j) {
-      const double c = pr.cost(me, j);
-      if (!std::isfinite(c)) continue;
-      const double v = -c - price_[static_cast<std::size_t>(j)];
-      if (v > v1) {
-        v2 = v1;
-        v1 = v;
-        j1 = j;
-      } else if (v > v2) {
-        v2 = v;
-      }
+  if (me < 0 || ns == 0) return active;
+  // Net value of each slot for this UAV: -cost - price (its own row only).
+  int j1 = -1;
+  double v1 = -kInf, v2 = -kInf;
+  for (int j = 0; j < ns; ++j) {
+    const double c = pr.cost(me, j);
+    if (!std::isfinite(c)) continue;
+    const double v = -c - price_[static_cast<std::size_t>(j)];
+    if (v > v1) {
+      v2 = v1;
+      v1 = v;
+      j1 = j;
+    } else if (v > v2) {
+      v2 = v;
     }
-    if (held_ >= 0 && j1 >= 0) {
-      const double vh = -pr.cost(me, held_) - price_[static_cast<std::size_t>(held_)];
-      // costs drifted: another slot is better by more than the release
-      // margin (with a rounding tolerance: right after a bid vh is exactly
-      // v2 - eps)
-      if (vh < v1 - std::max(eps_, params_.release) - 1e-9 * (1.0 + std::abs(v1))) {
-        holder_[static_cast<std::size_t>(held_)] = -1;
-        held_ = -1;
-        active = true;
-      }
-    }
-    if (held_ < 0 && j1 >= 0) {
-      const double raise = (std::isfinite(v2) ? v1 - v2 : 0.0) + eps_;
-      price_[static_cast<std::size_t>(j1)] += raise;
-      held_ = j1;
-      held_price_ = price_[static_cast<std::size_t>(j1)];
-      holder_[static_cast<std::size_t>(j1)] = id_;
-      ++bids_;
+  }
+  if (held_ >= 0 && j1 >= 0) {
+    const double vh = -pr.cost(me, held_) - price_[static_cast<std::size_t>(held_)];
+    // costs drifted: another slot is better by more than the release
+    // margin (with a rounding tolerance: right after a bid vh is exactly
+    // v2 - eps)
+    if (vh < v1 - std::max(eps_, params_.release) - 1e-9 * (1.0 + std::abs(v1))) {
+      holder_[static_cast<std::size_t>(held_)] = -1;
+      held_ = -1;
       active = true;
     }
   }
+  if (held_ < 0 && j1 >= 0) {
+    const double raise = (std::isfinite(v2) ? v1 - v2 : 0.0) + eps_;
+    price_[static_cast<std::size_t>(j1)] += raise;
+    held_ = j1;
+    held_price_ = price_[static_cast<std::size_t>(j1)];
+    holder_[static_cast<std::size_t>(j1)] = id_;
+    ++bids_;
+    active = true;
+  }
+  return active;
+}
 
+void AuctionBidder::update_settled(const SlotProblem& pr, bool active) {
   // Quiescent: nothing happened here and every pursuer holds a distinct slot.
   int holding = 0;
   for (int h : holder_) holding += h >= 0 ? 1 : 0;
-  const int wanted = std::min(static_cast<int>(pr.pursuers.size()), ns);
+  const int wanted = std::min(static_cast<int>(pr.pursuers.size()), static_cast<int>(pr.slots.size()));
   settled_ = !active && holding == wanted;
   if (settled_) {
     quiet_since_ = round_;
@@ -132,7 +131,9 @@ BidMessage AuctionBidder::round(const SlotProblem& pr, const std::vector<BidMess
     eps_ *= 2.0;  // bounded rounds: a larger step settles sooner
     quiet_since_ = round_;
   }
+}
 
+BidMessage AuctionBidder::message(const SlotProblem& pr, int64_t tick) const {
   BidMessage out;
   out.uav_id = id_;
   out.tick = tick;
@@ -144,13 +145,25 @@ BidMessage AuctionBidder::round(const SlotProblem& pr, const std::vector<BidMess
     out.slot = s.index;
     out.price = held_price_;
   }
-  out.prices.reserve(static_cast<std::size_t>(ns));
-  for (int j = 0; j < ns; ++j) {
-    const Slot& s = pr.slots[static_cast<std::size_t>(j)];
-    out.prices.push_back(SlotPrice{pr.frame.clusters[static_cast<std::size_t>(s.cluster)].key(), s.index,
-                                   price_[static_cast<std::size_t>(j)]});
+  out.prices.reserve(pr.slots.size());
+  for (std::size_t j = 0; j < pr.slots.size(); ++j) {
+    const Slot& s = pr.slots[j];
+    out.prices.push_back(SlotPrice{pr.frame.clusters[static_cast<std::size_t>(s.cluster)].key(), s.index, price_[j]});
   }
   return out;
+}
+
+BidMessage AuctionBidder::round(const SlotProblem& pr, const std::vector<BidMessage>& peers, int64_t tick) {
+  const uint64_t layout = pr.layout_digest();
+  if (!has_layout_ || layout != layout_ || price_.size() != pr.slots.size()) start_layout(pr, layout);
+  ++round_;
+  keys_.clear();
+  for (const Slot& s : pr.slots)
+    keys_.emplace_back(pr.frame.clusters[static_cast<std::size_t>(s.cluster)].key(), s.index);
+  merge_peers(pr, peers);
+  const bool active = bid(pr);
+  update_settled(pr, active);
+  return message(pr, tick);
 }
 
 Allocation AuctionBidder::allocation(const SlotProblem& pr) const {
@@ -188,7 +201,8 @@ AuctionRun run_auction(const SlotProblem& pr, const AuctionParams& params, int r
   for (std::size_t i = 0; i < bidders.size(); ++i) {
     const Allocation a = bidders[i].allocation(pr);
     const Assignment* mine = a.find(pr.pursuers[i].id);
-    if (mine && mine->cluster >= 0) col[i] = pr.column(a.clusters[static_cast<std::size_t>(mine->cluster)].key(), mine->slot);
+    if (mine && mine->cluster >= 0)
+      col[i] = pr.column(a.clusters[static_cast<std::size_t>(mine->cluster)].key(), mine->slot);
   }
   run.allocation = make_allocation(pr, col);
   return run;

@@ -1,4 +1,4 @@
-// Perception fusion (DESIGN.md "The allocation", step 1): per target the
+// Perception fusion (docs/design.md "Fusion"): per target the
 // freshest observation wins, equal stamps go to the lower observer id, so the
 // same set of observations offered in any order gives the same picture.
 #include "roundup/allocator/fusion.hpp"
@@ -26,10 +26,8 @@ uint64_t bits(double x) {
 bool beats(const TargetTrack& a, const TargetTrack& b) {
   if (a.stamp_tick != b.stamp_tick) return a.stamp_tick > b.stamp_tick;
   if (a.observer_id != b.observer_id) return a.observer_id < b.observer_id;
-  return std::make_tuple(bits(a.position.x()), bits(a.position.y()), bits(a.velocity.x()),
-                         bits(a.velocity.y())) <
-         std::make_tuple(bits(b.position.x()), bits(b.position.y()), bits(b.velocity.x()),
-                         bits(b.velocity.y()));
+  return std::make_tuple(bits(a.position.x()), bits(a.position.y()), bits(a.velocity.x()), bits(a.velocity.y())) <
+         std::make_tuple(bits(b.position.x()), bits(b.position.y()), bits(b.velocity.x()), bits(b.velocity.y()));
 }
 
 }  // namespace

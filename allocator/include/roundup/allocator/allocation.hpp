@@ -17,10 +17,10 @@ namespace roundup::allocator {
 /// A fused target track (what a mission UAV believes about one target).
 struct TargetTrack {
   int id = 0;
-  Vec2 position{0, 0};   ///< m, at stamp_tick
-  Vec2 velocity{0, 0};   ///< m/s
+  Vec2 position{0, 0};  ///< m, at stamp_tick
+  Vec2 velocity{0, 0};  ///< m/s
   int64_t stamp_tick = 0;
-  int observer_id = 0;   ///< mission UAV whose observation won the fusion
+  int observer_id = 0;  ///< mission UAV whose observation won the fusion
 };
 
 /// A pursuer as the allocation sees it.
@@ -41,11 +41,11 @@ struct Cluster {
 
 struct Assignment {
   int pursuer_id = 0;
-  int target_id = -1;     ///< the target of its cluster nearest to its slot (-1 = none)
-  int cluster = -1;       ///< index into Allocation::clusters
-  int slot = -1;          ///< slot index on the cluster's ring
+  int target_id = -1;  ///< the target of its cluster nearest to its slot (-1 = none)
+  int cluster = -1;    ///< index into Allocation::clusters
+  int slot = -1;       ///< slot index on the cluster's ring
   Vec2 slot_position{0, 0};
-  double cost = 0;        ///< its entry of the assignment cost (distance + hysteresis), m
+  double cost = 0;  ///< its entry of the assignment cost (distance + hysteresis), m
 };
 
 struct Allocation {
@@ -61,8 +61,7 @@ struct Allocation {
 /// Single-linkage clustering of targets with threshold r_form (15)-(16).
 /// Returns groups of indices into `targets`, each ascending, groups ordered by
 /// their smallest target id. Deterministic.
-std::vector<std::vector<int>> cluster_targets(const std::vector<TargetTrack>& targets,
-                                              double r_form);
+std::vector<std::vector<int>> cluster_targets(const std::vector<TargetTrack>& targets, double r_form);
 
 /// all singletons = dispersed, one cluster = formation, otherwise group.
 /// (A single target is "dispersed".)
@@ -87,8 +86,8 @@ std::vector<int> solve_assignment(const Eigen::MatrixXd& cost);
 
 /// One slot on a cluster's ring.
 struct Slot {
-  int cluster = 0;   ///< index into SlotProblem::frame.clusters
-  int index = 0;     ///< slot index on that ring (0 faces the swarm centroid)
+  int cluster = 0;  ///< index into SlotProblem::frame.clusters
+  int index = 0;    ///< slot index on that ring (0 faces the swarm centroid)
   Vec2 position{0, 0};
 };
 
@@ -119,9 +118,8 @@ struct SlotProblem {
 /// target) get no slot, so that the assignment leaves the ones it needs
 /// least free to search for targets nobody has seen (ours; see
 /// AgentCore::step). Capacities then sum to n - reserve.
-SlotProblem build_slot_problem(const std::vector<PursuerState>& pursuers,
-                               const std::vector<TargetTrack>& targets, int64_t now_tick,
-                               double dt, const AllocationParams& ap, const ArenaParams& arena,
+SlotProblem build_slot_problem(const std::vector<PursuerState>& pursuers, const std::vector<TargetTrack>& targets,
+                               int64_t now_tick, double dt, const AllocationParams& ap, const ArenaParams& arena,
                                int search_reserve = 0);
 
 /// The allocation that gives row i of `problem` the column column_of_row[i]
@@ -141,9 +139,8 @@ struct Pin {
 /// take only its slot, and nobody else can take it. A pin whose pursuer or
 /// slot is not in the problem, or that repeats a pinned slot or pursuer, is
 /// ignored.
-Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
-                              const std::vector<TargetTrack>& targets, int64_t now_tick,
-                              double dt, const AllocationParams& ap, const ArenaParams& arena,
+Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers, const std::vector<TargetTrack>& targets,
+                              int64_t now_tick, double dt, const AllocationParams& ap, const ArenaParams& arena,
                               const std::vector<Pin>& pins = {}, int search_reserve = 0);
 
 /// Cost of an allocation given as (pursuer id, cluster key, slot) triples on
@@ -153,17 +150,16 @@ Allocation allocate_hungarian(const std::vector<PursuerState>& pursuers,
 /// slot while a slot is free. `reason` says which.
 struct Score {
   bool feasible = false;
-  double cost = 0;       ///< metres, when feasible
-  std::string reason;    ///< when not feasible
+  double cost = 0;     ///< metres, when feasible
+  std::string reason;  ///< when not feasible
 };
 Score score_against(const SlotProblem& truth, const std::vector<Pin>& claimed);
 
 /// Method `greedy` (the paper's "traditional" method): each pursuer takes its
 /// nearest target, no capacity, no coordination; its goal is the point at
 /// r_enc from that target on the side it comes from.
-Allocation allocate_greedy(const std::vector<PursuerState>& pursuers,
-                           const std::vector<TargetTrack>& targets, int64_t now_tick, double dt,
-                           const AllocationParams& ap, const ArenaParams& arena);
+Allocation allocate_greedy(const std::vector<PursuerState>& pursuers, const std::vector<TargetTrack>& targets,
+                           int64_t now_tick, double dt, const AllocationParams& ap, const ArenaParams& arena);
 
 /// Brute force over all assignments (small instances only, for tests).
 double brute_force_min_cost(const Eigen::MatrixXd& cost);

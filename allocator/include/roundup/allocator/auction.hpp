@@ -48,8 +48,7 @@ class AuctionBidder {
 
   /// One round at `tick` on this UAV's problem (its own row is used),
   /// given the peers' latest bids. Returns the bid to publish.
-  BidMessage round(const SlotProblem& problem, const std::vector<BidMessage>& peer_bids,
-                   int64_t tick);
+  BidMessage round(const SlotProblem& problem, const std::vector<BidMessage>& peer_bids, int64_t tick);
 
   /// The allocation as this UAV knows it after the last round: its own
   /// slot, and each peer's slot from the peer's last bid (when it still
@@ -65,17 +64,27 @@ class AuctionBidder {
   uint64_t bids_placed() const { return bids_; }
 
  private:
+  /// A new auction on a new layout, warm started from the last one.
+  void start_layout(const SlotProblem& pr, uint64_t layout);
+  /// The peers' prices (max-consensus) and holders (their own last bids).
+  void merge_peers(const SlotProblem& pr, const std::vector<BidMessage>& peers);
+  /// Outbid, release, or a new bid on its own row; true if anything changed.
+  bool bid(const SlotProblem& pr);
+  /// Quiescence, and eps doubling after max_rounds rounds without it.
+  void update_settled(const SlotProblem& pr, bool active);
+  BidMessage message(const SlotProblem& pr, int64_t tick) const;
+
   int id_;
   AuctionParams params_;
   uint64_t layout_ = 0;
   bool has_layout_ = false;
-  std::vector<double> price_;      ///< per column of the problem
+  std::vector<double> price_;              ///< per column of the problem
   std::vector<std::pair<int, int>> keys_;  ///< per column: (cluster key, slot index)
-  int held_ = -1;                  ///< column it holds
+  int held_ = -1;                          ///< column it holds
   double held_price_ = 0;
-  std::vector<int> holder_;        ///< per column: who holds it (-1 = nobody)
+  std::vector<int> holder_;  ///< per column: who holds it (-1 = nobody)
   uint32_t round_ = 0;
-  uint32_t quiet_since_ = 0;       ///< round at which the current run of activity began
+  uint32_t quiet_since_ = 0;  ///< round at which the current run of activity began
   double eps_ = 0.5;
   bool settled_ = false;
   uint64_t bids_ = 0;

@@ -1,4 +1,4 @@
-// Perception fusion (DESIGN.md "The allocation", step 1): a mission UAV's
+// Perception fusion (docs/design.md "Fusion"): a mission UAV's
 // fused picture of the targets from its own and its peers' observations.
 #pragma once
 

@@ -1,6 +1,6 @@
 // roundup-agent: one mission UAV. All logic is in roundup_agent_node.
 #include "roundup/agent/agent_node.hpp"
-#include "roundup/common/cli.hpp"
+#include "roundup/dds/cli.hpp"
 
 int main(int argc, char** argv) {
   roundup::agent::AgentOptions opt;
@@ -12,6 +12,6 @@ int main(int argc, char** argv) {
                  "seconds to wait after the world process is lost before exiting with code 4")
       ->check(CLI::NonNegativeNumber);
   if (const int rc = roundup::parse_process_options(app, argc, argv); rc >= 0) return rc;
-  return roundup::run_app<roundup::agent::AgentApp>(
-      "agent " + std::to_string(opt.id), level, [&] { return std::make_unique<roundup::agent::AgentApp>(opt); });
+  return roundup::run_app<roundup::agent::AgentApp>("agent " + std::to_string(opt.id), level,
+                                                    [&] { return std::make_unique<roundup::agent::AgentApp>(opt); });
 }

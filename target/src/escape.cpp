@@ -1,4 +1,4 @@
-// Target escape behaviour (DESIGN.md "Control", last paragraph; main paper
+// Target escape behaviour (docs/design.md "Targets"; main paper
 // section 3.2 for the three escape modes). Every term is a desired velocity
 // in m/s; the sum is clipped to the target's v_max and converted with the
 // mission UAVs' unicycle law (agent::to_unicycle) using the target's own
@@ -35,8 +35,8 @@ double wall_fade(double d, double keep, double slide) {
 
 }  // namespace
 
-Vec2 slide_along_walls(const Vec2& v, const Vec2& x, double heading, const ArenaParams& arena,
-                       double keep, double slide) {
+Vec2 slide_along_walls(const Vec2& v, const Vec2& x, double heading, const ArenaParams& arena, double keep,
+                       double slide) {
   // Ours (the paper's targets have only the wall repulsion, and ours got
   // pinned: the flee and escape terms pressed them into a wall or corner,
   // where a unicycle with its nose in the wall cannot turn away and the
@@ -115,11 +115,9 @@ double escape_heading(const Params& p, int index) {
     return wrap_angle(rng.uniform(0.0, 2.0 * kPi));
   }
   const std::vector<int> groups = group_of_targets(p.target);
-  const int group = (index >= 0 && index < static_cast<int>(groups.size()))
-                        ? groups[static_cast<std::size_t>(index)]
-                        : 0;
-  const int num_groups =
-      groups.empty() ? 1 : *std::max_element(groups.begin(), groups.end()) + 1;
+  const int group =
+      (index >= 0 && index < static_cast<int>(groups.size())) ? groups[static_cast<std::size_t>(index)] : 0;
+  const int num_groups = groups.empty() ? 1 : *std::max_element(groups.begin(), groups.end()) + 1;
   if (p.target.heading_deg >= -360.0 && p.target.heading_deg <= 360.0) {
     // Given heading: group 0 flees along it, the other sub-groups are spread
     // evenly around the circle (heading + 2 pi g / num_groups), so groups
@@ -131,95 +129,116 @@ double escape_heading(const Params& p, int index) {
   return wrap_angle(rng.uniform(0.0, 2.0 * kPi));
 }
 
-EscapeTerms escape_terms(const SensorFrame& frame, int index, const Params& p) {
-  const TargetParams& tp = p.target;
-  EscapeTerms t;
-  const Vec2& x = frame.position;
+namespace {
 
-  // Flee from every sensed pursuer, (7)-like: k_flee (1/d - 1/R_s) / d
-  // along unit(x - x_p), R_s = target sensing range. Strong close in, zero
-  // at the sensing range (k_flee 60, R_s 40: 2.1 m/s at 5 m, 0.45 at 10 m).
+Vec2 away_from(const Vec2& rel, double d) { return d > 0.0 ? Vec2(rel / d) : Vec2(1.0, 0.0); }
+
+// Flee from every sensed pursuer, (7)-like: k_flee (1/d - 1/R_s) / d along
+// unit(x - x_p), R_s = target sensing range. Strong close in, zero at the
+// sensing range (k_flee 60, R_s 40: 2.1 m/s at 5 m, 0.45 at 10 m).
+Vec2 flee_term(const SensorFrame& frame, const TargetParams& tp) {
+  Vec2 flee(0, 0);
   for (const auto& u : frame.uavs) {
-    const Vec2 rel = x - u.position;
+    const Vec2 rel = frame.position - u.position;
     const double d = rel.norm();
-    const Vec2 away = d > 0.0 ? Vec2(rel / d) : Vec2(1.0, 0.0);
-    t.flee += inverse_repulsion(away, d, tp.k_flee, tp.sensing_range);
+    flee += inverse_repulsion(away_from(rel, d), d, tp.k_flee, tp.sensing_range);
   }
+  return flee;
+}
 
-  // The mode's escape heading, k_escape m/s along it.
-  const double h = escape_heading(p, index);
-  t.escape = tp.k_escape * Vec2(std::cos(h), std::sin(h));
-
-  if (tp.escape == EscapeMode::Dispersed) {
-    // Separation from every other sensed target within 2 R_form (same form
-    // as the flee term, gain k_separation) so dispersed targets spread
-    // beyond the clustering threshold R_form.
-    const double range = 2.0 * p.allocation.r_form;
-    for (const auto& o : frame.targets) {
-      const Vec2 rel = x - o.position;
-      const double d = rel.norm();
-      const Vec2 away = d > 0.0 ? Vec2(rel / d) : Vec2(1.0, 0.0);
-      t.separation += inverse_repulsion(away, d, tp.k_separation, range);
-    }
-  } else {
-    // Cohesion with the sensed mates of the same (sub-)group. The formation
-    // slot is the mean, over mates m, of the point at formation_spacing s
-    // from m on the line to it: slot = mean_m (x_m - s unit(x_m - x)), and
-    // cohesion = k_cohesion (slot - x) = k_cohesion mean_m (|d_m| - s)
-    // unit(d_m): a mate closer than s repels, one farther than s attracts,
-    // so neighbours settle s apart around their centroid.
-    const std::vector<int> groups = group_of_targets(tp);
-    auto group_of = [&](int j) {
-      return (j >= 0 && j < static_cast<int>(groups.size())) ? groups[static_cast<std::size_t>(j)]
-                                                            : -1;
-    };
-    const int own = group_of(index);
-    Vec2 sum = Vec2::Zero();
-    int mates = 0;
-    for (const auto& o : frame.targets) {
-      const int j = target_index(o.uav_id);
-      if (j == index || group_of(j) != own) continue;
-      const Vec2 d = o.position - x;
-      const double r = d.norm();
-      ++mates;
-      if (r > 0.0) sum += (r - tp.formation_spacing) * (d / r);
-    }
-    if (mates > 0) t.cohesion = tp.k_cohesion * sum / static_cast<double>(mates);
+// Separation from every other sensed target within 2 R_form (same form as
+// the flee term, gain k_separation) so dispersed targets spread beyond the
+// clustering threshold R_form.
+Vec2 separation_term(const SensorFrame& frame, const Params& p) {
+  const TargetParams& tp = p.target;
+  const double range = 2.0 * p.allocation.r_form;
+  Vec2 separation(0, 0);
+  for (const auto& o : frame.targets) {
+    const Vec2 rel = frame.position - o.position;
+    const double d = rel.norm();
+    separation += inverse_repulsion(away_from(rel, d), d, tp.k_separation, range);
   }
+  return separation;
+}
 
-  // (14) obstacle repulsion with the target's beta and D_max = R_s / 2.
+// Cohesion with the sensed mates of the same (sub-)group. The formation
+// slot is the mean, over mates m, of the point at formation_spacing s from
+// m on the line to it: slot = mean_m (x_m - s unit(x_m - x)), and cohesion
+// = k_cohesion (slot - x) = k_cohesion mean_m (|d_m| - s) unit(d_m): a mate
+// closer than s repels, one farther than s attracts, so neighbours settle
+// s apart around their centroid.
+Vec2 cohesion_term(const SensorFrame& frame, int index, const TargetParams& tp) {
+  const std::vector<int> groups = group_of_targets(tp);
+  auto group_of = [&](int j) {
+    return (j >= 0 && j < static_cast<int>(groups.size())) ? groups[static_cast<std::size_t>(j)] : -1;
+  };
+  const int own = group_of(index);
+  Vec2 sum = Vec2::Zero();
+  int mates = 0;
+  for (const auto& o : frame.targets) {
+    const int j = target_index(o.uav_id);
+    if (j == index || group_of(j) != own) continue;
+    const Vec2 d = o.position - frame.position;
+    const double r = d.norm();
+    ++mates;
+    if (r > 0.0) sum += (r - tp.formation_spacing) * (d / r);
+  }
+  return mates > 0 ? Vec2(tp.k_cohesion * sum / static_cast<double>(mates)) : Vec2(0, 0);
+}
+
+// (14) obstacle repulsion with the target's beta and D_max = R_s / 2.
+Vec2 obstacle_term(const SensorFrame& frame, const TargetParams& tp) {
+  Vec2 obstacle(0, 0);
   for (const auto& o : frame.obstacles) {
     agent::ObstacleView ov;
     ov.position = o.position;
     ov.velocity = o.velocity;
     ov.radius = o.radius;
-    t.obstacle += agent::obstacle_repulsion(x, ov, tp.beta, tp.sensing_range / 2.0);
+    obstacle += agent::obstacle_repulsion(frame.position, ov, tp.beta, tp.sensing_range / 2.0);
   }
+  return obstacle;
+}
 
+// Ours: the escape heading is reflected off a wall it approaches. Within
+// wall_slide of a wall, its component into the wall is multiplied by
+// 2 fade - 1 (1 at wall_slide, 0 midway, -1 at wall_keep): the target turns
+// along the wall, then away from it, instead of being driven into it or
+// into a corner by its fixed heading (the paper's targets keep their
+// heading; ours pinned themselves in corners and runs timed out; sliding
+// alone, without the reflection, captured fewer).
+void reflect_off_walls(Vec2& escape, const Vec2& x, const ArenaParams& arena, const TargetParams& tp) {
+  const double lo[2] = {x.x(), x.y()};
+  const double hi[2] = {arena.width - x.x(), arena.height - x.y()};
+  for (int a = 0; a < 2; ++a) {
+    double& c = a == 0 ? escape.x() : escape.y();
+    const double d = c < 0.0 ? lo[a] : hi[a];
+    if (tp.wall_slide > 0.0 && c != 0.0 && d < tp.wall_slide)
+      c *= 2.0 * wall_fade(d, tp.wall_keep, tp.wall_slide) - 1.0;
+  }
+}
+
+}  // namespace
+
+EscapeTerms escape_terms(const SensorFrame& frame, int index, const Params& p) {
+  const TargetParams& tp = p.target;
+  EscapeTerms t;
+  const Vec2& x = frame.position;
+  t.flee = flee_term(frame, tp);
+  // The mode's escape heading, k_escape m/s along it.
+  const double h = escape_heading(p, index);
+  t.escape = tp.k_escape * Vec2(std::cos(h), std::sin(h));
+  if (tp.escape == EscapeMode::Dispersed) {
+    t.separation = separation_term(frame, p);
+  } else {
+    t.cohesion = cohesion_term(frame, index, tp);
+  }
+  t.obstacle = obstacle_term(frame, tp);
   // Virtual walls (Cao), the same form as (14).
   t.wall = agent::wall_repulsion(x, p.arena, tp.k_wall, tp.wall_range);
-
+  reflect_off_walls(t.escape, x, p.arena, tp);
   // Ours: the law's velocity may not press the target into a wall it is
   // close to; it slides along it instead (slide_along_walls). The wall
   // repulsion itself is added afterwards, unchanged.
-  // Ours: the escape heading is reflected off a wall it approaches. Within
-  // wall_slide of a wall, its component into the wall is multiplied by
-  // 2 fade - 1 (1 at wall_slide, 0 midway, -1 at wall_keep): the target
-  // turns along the wall, then away from it, instead of being driven into
-  // it or into a corner by its fixed heading (the paper's targets keep
-  // their heading; ours pinned themselves in corners and runs timed out).
-  // Tried: sliding only (no reflection) gave 227-235/288 vs 233/288 of the
-  // baseline (seeds 1-24); with the reflection 245/288.
-  {
-    const double lo[2] = {x.x(), x.y()};
-    const double hi[2] = {p.arena.width - x.x(), p.arena.height - x.y()};
-    for (int a = 0; a < 2; ++a) {
-      double& c = a == 0 ? t.escape.x() : t.escape.y();
-      const double d = c < 0.0 ? lo[a] : hi[a];
-      if (tp.wall_slide > 0.0 && c != 0.0 && d < tp.wall_slide)
-        c *= 2.0 * wall_fade(d, tp.wall_keep, tp.wall_slide) - 1.0;
-    }
-  }
   const Vec2 law = t.flee + t.escape + t.cohesion + t.separation + t.obstacle;
   const Vec2 slid = slide_along_walls(law, x, frame.heading, p.arena, tp.wall_keep, tp.wall_slide);
   t.wall_slide = slid - law;

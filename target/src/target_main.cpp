@@ -1,6 +1,6 @@
 // roundup-target: one target UAV. All logic is in roundup_target_node.
+#include "roundup/dds/cli.hpp"
 #include "roundup/target/target_node.hpp"
-#include "roundup/common/cli.hpp"
 
 int main(int argc, char** argv) {
   roundup::target::TargetOptions opt;

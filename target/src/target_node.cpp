@@ -7,10 +7,10 @@
 #include <spdlog/spdlog.h>
 
 #include "roundup.h"
-#include "roundup/common/dds_convert.hpp"
-#include "roundup/common/process.hpp"
-#include "roundup/common/session.hpp"
 #include "roundup/common/validate.hpp"
+#include "roundup/dds/convert.hpp"
+#include "roundup/dds/process.hpp"
+#include "roundup/dds/session.hpp"
 #include "roundup/target/escape.hpp"
 
 namespace roundup::target {
@@ -20,6 +20,126 @@ using steady = std::chrono::steady_clock;
 
 TargetApp::TargetApp(const TargetOptions& opt)
     : NodeApp(opt.domain, dds::participant_name("target", opt.id)), opt_(opt) {}
+
+namespace {
+
+std::vector<int> live_ids(const msg::Clock& c) { return std::vector<int>(c.live_ids().begin(), c.live_ids().end()); }
+
+/// The run loop of one target after it joined: the clock, its newest
+/// frame, its escape command (targets have no peers to wait for).
+class TargetLoop {
+ public:
+  TargetLoop(dds::Node& node, const TargetOptions& opt, const dds::ScenarioInfo& info, dds::fdds::DataReader* clock_r,
+             dds::fdds::DataReader* sensor_r, dds::fdds::DataWriter* command_w)
+      : node_(node),
+        opt_(opt),
+        p_(info.params),
+        index_(target_index(opt.id)),
+        clock_r_(clock_r),
+        sensor_r_(sensor_r),
+        command_w_(command_w),
+        still_here_(opt.id),
+        edge_(Edge::from(p_, info.roster)),
+        world_name_(dds::participant_name("world")),
+        stall_(node.options().lease_s) {}
+
+  int run(const std::atomic<bool>& stop) {
+    while (!stop.load()) {
+      if (stall_.past_lease(steady::now()) && !finished_) return kRunAgain;
+      take_clocks();
+      if (finished_) {
+        spdlog::info("the world ended the run");
+        break;
+      }
+      std::optional<SensorFrame> newest;
+      const std::size_t sensors_taken = take_newest_frame(newest);
+      // Targets have no peers to wait for: act on the newest frame.
+      if (newest) {
+        msg::Command cmd = dds::to_msg(escape_command(*newest, index_, p_));
+        command_w_->write(&cmd);
+      }
+      watch_world();
+      if (world_lost_ && seconds_since(world_lost_at_) > opt_.world_lost_exit) {
+        spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,
+                      static_cast<int>(kExitPeerLost));
+        return kExitPeerLost;
+      }
+      if (sensors_taken == 0) node_.wait(std::chrono::milliseconds(100));
+    }
+    if (rejects_.total() > 0) {
+      spdlog::warn("rejected {} samples at the edge: {}", rejects_.total(), rejects_.text());
+      // For roundup-launch, which adds it to summary.json (rejected_samples_by_process).
+      spdlog::info("{}{}", kRejectedSamplesMarker, rejects_.json());
+    }
+    return kExitSuccess;
+  }
+
+ private:
+  static double seconds_since(steady::time_point t) { return std::chrono::duration<double>(steady::now() - t).count(); }
+
+  // Validation at the edge (validate.hpp): only the world's clock and
+  // well-formed frames of this target reach the escape behaviour.
+  void take_clocks() {
+    const auto check = [&](const msg::Clock& c) {
+      return dds::Checked<msg::Clock>{c, validate_clock(c.tick(), live_ids(c), edge_), -1, world_name_};
+    };
+    dds::take_checked<msg::Clock>(clock_r_, node_, rejects_, "clock", check, [&](msg::Clock c, const auto&) {
+      edge_.tick = std::max(edge_.tick, c.tick());
+      finished_ = finished_ || c.finished();
+      if (!c.finished()) still_here_.on_clock(c.tick(), live_ids(c), command_w_);
+    });
+  }
+
+  /// Takes the frames waiting; the newest fresh one goes to `newest`.
+  /// Returns the number taken.
+  std::size_t take_newest_frame(std::optional<SensorFrame>& newest) {
+    const auto check = [&](const msg::SensorFrame& m) {
+      SensorFrame f = dds::from_msg(m);
+      const Reject r = validate(f, opt_.id, edge_);
+      const int id = f.uav_id;
+      return dds::Checked<SensorFrame>{std::move(f), r, id, world_name_};
+    };
+    return dds::take_checked<msg::SensorFrame>(
+        sensor_r_, node_, rejects_, "sensor", check, [&](SensorFrame f, const auto&) {
+          // A frame written before the world declared it
+          // lost is stale (dds::StillHere).
+          if (f.tick > still_here_.stale_through() && (!newest || f.tick >= newest->tick)) newest = std::move(f);
+        });
+  }
+
+  void watch_world() {
+    for (const auto& ev : node_.take_peer_events()) {
+      if (ev.name != world_name_) continue;
+      if (ev.kind != dds::PeerEvent::Discovered) {
+        spdlog::warn("the world process left the domain; stopping commands");
+        world_lost_ = true;
+        world_lost_at_ = steady::now();
+      } else if (world_lost_) {  // it stalled past its lease and came back
+        spdlog::warn("the world process is back after {:.1f} s; going on", seconds_since(world_lost_at_));
+        world_lost_ = false;
+      }
+    }
+  }
+
+  dds::Node& node_;
+  const TargetOptions& opt_;
+  const Params& p_;
+  const int index_;
+  dds::fdds::DataReader* clock_r_;
+  dds::fdds::DataReader* sensor_r_;
+  dds::fdds::DataWriter* command_w_;
+  dds::StillHere still_here_;
+  Edge edge_;
+  RejectLog rejects_;
+  const std::string world_name_;
+  bool finished_ = false;
+  bool world_lost_ = false;  // the world left the domain ...
+  // ... at this time (a flag and a time: gcc 12 warns on optional<time_point>)
+  steady::time_point world_lost_at_{};
+  dds::StallWatch stall_;
+};
+
+}  // namespace
 
 int TargetApp::run() {
   dds::Node& node = *node_;
@@ -43,83 +163,8 @@ int TargetApp::run() {
   spec.started = [&] { return clock_r->get_unread_count() > 0; };
   const dds::Joined joined = dds::join_run(node, scenario_r, command_w, spec, stop_);
   if (!joined.info) return joined.exit_code;
-  const Params& p = joined.info->params;
-  const int index = target_index(opt_.id);
-
-  std::vector<msg::Clock> clock_in;
-  std::vector<msg::SensorFrame> sensor_in;
-  bool world_lost = false;             // the world left the domain ...
-  // ... at this time (a flag and a time: gcc 12 warns on optional<time_point>)
-  steady::time_point world_lost_at{};
-  // Validation at the edge (validate.hpp): only the world's clock and
-  // well-formed frames of this target reach the escape behaviour.
-  dds::StillHere still_here(opt_.id);
-  Edge edge = Edge::from(p, joined.info->roster);
-  RejectLog rejects;
-  std::vector<dds::fdds::InstanceHandle_t> from;
-  const std::string world_name = dds::participant_name("world");
-  bool finished = false;
-  dds::StallWatch stall(node.options().lease_s);
-  while (!stop_.load()) {
-    if (stall.past_lease(steady::now()) && !finished) return kRunAgain;
-    clock_in.clear();
-    sensor_in.clear();
-    from.clear();
-    dds::take_all(clock_r, clock_in, from);
-    for (std::size_t i = 0; i < clock_in.size(); ++i) {
-      const auto& c = clock_in[i];
-      const std::vector<int> live(c.live_ids().begin(), c.live_ids().end());
-      if (!dds::accept_sample(node, rejects, "clock", validate_clock(c.tick(), live, edge), -1, from[i], world_name))
-        continue;
-      edge.tick = std::max(edge.tick, c.tick());
-      finished = finished || c.finished();
-      if (!c.finished()) still_here.on_clock(c.tick(), live, command_w);
-    }
-    if (finished) {
-      spdlog::info("the world ended the run");
-      break;
-    }
-    from.clear();
-    dds::take_all(sensor_r, sensor_in, from);
-    std::optional<SensorFrame> newest;
-    for (std::size_t i = 0; i < sensor_in.size(); ++i) {
-      SensorFrame f = dds::from_msg(sensor_in[i]);
-      // A frame written before the world declared it lost is stale (dds::StillHere).
-      if (dds::accept_sample(node, rejects, "sensor", validate(f, opt_.id, edge), f.uav_id, from[i], world_name) &&
-          f.tick > still_here.stale_through() && (!newest || f.tick >= newest->tick))
-        newest = std::move(f);
-    }
-    // Targets have no peers to wait for: act on the newest frame.
-    if (newest) {
-      msg::Command cmd = dds::to_msg(escape_command(*newest, index, p));
-      command_w->write(&cmd);
-    }
-    for (const auto& ev : node.take_peer_events()) {
-      if (ev.name != dds::participant_name("world")) continue;
-      if (ev.kind != dds::PeerEvent::Discovered) {
-        spdlog::warn("the world process left the domain; stopping commands");
-        world_lost = true;
-        world_lost_at = steady::now();
-      } else if (world_lost) {  // it stalled past its lease and came back
-        spdlog::warn("the world process is back after {:.1f} s; going on",
-                     std::chrono::duration<double>(steady::now() - world_lost_at).count());
-        world_lost = false;
-      }
-    }
-    if (world_lost &&
-        std::chrono::duration<double>(steady::now() - world_lost_at).count() > opt_.world_lost_exit) {
-      spdlog::error("no world for {:.1f} s: exiting (exit code {}, peer lost)", opt_.world_lost_exit,
-                    static_cast<int>(kExitPeerLost));
-      return kExitPeerLost;
-    }
-    if (sensor_in.empty()) node.wait(std::chrono::milliseconds(100));
-  }
-  if (rejects.total() > 0) {
-    spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
-    // For roundup-launch, which adds it to summary.json (rejected_samples_by_process).
-    spdlog::info("{}{}", kRejectedSamplesMarker, rejects.json());
-  }
-  return kExitSuccess;
+  TargetLoop loop(node, opt_, *joined.info, clock_r, sensor_r, command_w);
+  return loop.run(stop_);
 }
 
 }  // namespace roundup::target

@@ -7,15 +7,15 @@
 #include <memory>
 #include <string>
 
-#include "roundup/common/dds_node.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace roundup::agent {
 
 struct AgentOptions {
-  int id = 1;                    ///< mission UAV id (1..n)
-  int domain = 0;                ///< DDS domain
-  double startup_timeout = 30.0; ///< s to get the scenario and discover every peer
-  double world_lost_exit = 3.0;  ///< s after the world is lost before exiting
+  int id = 1;                     ///< mission UAV id (1..n)
+  int domain = 0;                 ///< DDS domain
+  double startup_timeout = 30.0;  ///< s to get the scenario and discover every peer
+  double world_lost_exit = 3.0;   ///< s after the world is lost before exiting
 };
 
 class AgentApp : public dds::NodeApp {

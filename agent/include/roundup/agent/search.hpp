@@ -1,14 +1,14 @@
 // Searching for targets nobody senses (ours; the paper assumes the targets
 // are sensed): a coverage map of when each cell of the arena was last inside
 // some mission UAV's sensing range, and the goals of the searching pursuers
-// on it (docs/design-notes.md "Coverage search").
+// on it (docs/design.md "Allocation").
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
-#include "roundup/common/params.hpp"
 #include "roundup/common/geometry.hpp"
+#include "roundup/common/params.hpp"
 
 namespace roundup::agent {
 

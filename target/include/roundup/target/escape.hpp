@@ -1,4 +1,4 @@
-// Target escape behaviour (DESIGN.md "Control", last paragraph): repulsion
+// Target escape behaviour (docs/design.md "Targets"): repulsion
 // from sensed pursuers, obstacles and walls, plus the mode's escape heading
 // (dispersed: each its own, away from the others; formation: one common
 // heading with cohesion; group: per sub-group). Pure, no DDS.
@@ -36,8 +36,8 @@ struct EscapeTerms {
 /// `v` with its components into walls closer than `slide` m faded out (none
 /// left at `keep` m) and the speed given up turned along the wall (one wall
 /// only; in a corner nothing is restored). Ours; see escape.cpp.
-Vec2 slide_along_walls(const Vec2& v, const Vec2& x, double heading, const ArenaParams& arena,
-                       double keep, double slide);
+Vec2 slide_along_walls(const Vec2& v, const Vec2& x, double heading, const ArenaParams& arena, double keep,
+                       double slide);
 
 /// Escape terms from one sensor frame of target `index`.
 EscapeTerms escape_terms(const SensorFrame& frame, int index, const Params& p);

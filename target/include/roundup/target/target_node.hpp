@@ -5,12 +5,12 @@
 #include <atomic>
 #include <memory>
 
-#include "roundup/common/dds_node.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace roundup::target {
 
 struct TargetOptions {
-  int id = 101;                  ///< target id (101..100+m)
+  int id = 101;  ///< target id (101..100+m)
   int domain = 0;
   double startup_timeout = 30.0;
   double world_lost_exit = 3.0;

@@ -1,9 +1,19 @@
-# roundup_world_core: physics, obstacles, sensors, referee, run record and
-# figures (pure). roundup_world_node: the DDS process. roundup-world: main.
+# roundup_world_core: placement, physics, sensors, referee, oracle, run
+# record, outputs and the tick loop's decisions (pure, no DDS).
+# roundup_world_node: the DDS process. roundup-world: main.
 add_library(roundup_world_core STATIC
   src/world.cpp
+  src/placement.cpp
+  src/sensors.cpp
   src/referee.cpp
-  src/report.cpp)
+  src/oracle.cpp
+  src/claims.cpp
+  src/run_record.cpp
+  src/summary.cpp
+  src/outputs.cpp
+  src/svg_draw.cpp
+  src/figures.cpp
+  src/tick_loop.cpp)
 target_include_directories(roundup_world_core PUBLIC include)
 target_link_libraries(roundup_world_core PUBLIC roundup_common PRIVATE roundup_allocator nlohmann_json::nlohmann_json)
 roundup_warnings(roundup_world_core)

@@ -1,6 +1,6 @@
 // roundup-world: the world simulator of one run. All logic is in
 // roundup_world_node.
-#include "roundup/common/cli.hpp"
+#include "roundup/dds/cli.hpp"
 #include "roundup/world/world_node.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +12,6 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.out_dir, "output folder (summary.json, trajectories.csv, ...)");
   roundup::add_process_options(app, opt.domain, opt.startup_timeout, level);
   if (const int rc = roundup::parse_process_options(app, argc, argv); rc >= 0) return rc;
-  return roundup::run_app<roundup::world::WorldApp>(
-      "world", level, [&] { return std::make_unique<roundup::world::WorldApp>(opt); });
+  return roundup::run_app<roundup::world::WorldApp>("world", level,
+                                                    [&] { return std::make_unique<roundup::world::WorldApp>(opt); });
 }

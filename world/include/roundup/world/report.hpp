@@ -1,4 +1,4 @@
-// The run record and its outputs (DESIGN.md "Metrics of a run"): the
+// The run record and its outputs (docs/design.md "Outputs"): the
 // World collects a RunRecord; these functions turn it into summary.json,
 // trajectories.csv, obstacles.csv, events.ndjson and trajectories.svg.
 // Pure, no DDS; tools can also call them on a record of their own.
@@ -21,9 +21,9 @@ namespace roundup::world {
 struct UavStats {
   int id = 0;
   Role role = Role::Mission;
-  double path_length = 0;      ///< m, distance actually flown
-  double turning = 0;          ///< rad, sum of |omega| * dt (the "smoothness": lower is smoother)
-  int64_t stale_commands = 0;  ///< ticks integrated with a held (absent or old) command
+  double path_length = 0;          ///< m, distance actually flown
+  double turning = 0;              ///< rad, sum of |omega| * dt (the "smoothness": lower is smoother)
+  int64_t stale_commands = 0;      ///< ticks integrated with a held (absent or old) command
   int64_t saturated_commands = 0;  ///< commands clipped to v_max / v / r_min
   int64_t wall_contacts = 0;       ///< ticks on which the body was clamped into the arena
   int64_t switches = 0;            ///< allocation switches (mission UAVs)
@@ -45,9 +45,7 @@ struct CollisionCounts {
   int64_t uav_obstacle = 0;
   int64_t target_obstacle = 0;
   int64_t target_target = 0;
-  int64_t total() const {
-    return uav_uav + uav_target + uav_obstacle + target_obstacle + target_target;
-  }
+  int64_t total() const { return uav_uav + uav_target + uav_obstacle + target_obstacle + target_target; }
 };
 
 /// Claim agreement: a tick is checked when every mission UAV live at that
@@ -62,28 +60,28 @@ struct ClaimAgreement {
   int64_t slot_conflict_ticks = 0;
   /// Ticks where two UAVs had the same input digest but different allocations.
   int64_t same_input_different_allocation = 0;
-  int64_t conflicts_detected = 0;   ///< (tick, slot) pairs claimed by two or more UAVs
-  int64_t conflicts_resolved = 0;   ///< of those, gone at the next tick with claims
-  int64_t agreed_at_end = 0;        ///< checked ticks at the end of the run that all agreed, in a row
+  int64_t conflicts_detected = 0;  ///< (tick, slot) pairs claimed by two or more UAVs
+  int64_t conflicts_resolved = 0;  ///< of those, gone at the next tick with claims
+  int64_t agreed_at_end = 0;       ///< checked ticks at the end of the run that all agreed, in a row
   /// A change the allocation must follow (a UAV lost or removed, the true
   /// clusters of the targets changed), and how many allocation periods it
   /// took until all live UAVs held one conflict-free allocation in the true
   /// escape mode again (-1: not within the run).
   struct Change {
     int64_t tick = 0;
-    std::string kind;     ///< "uav_lost", "clusters_changed"
+    std::string kind;  ///< "uav_lost", "clusters_changed"
     int64_t periods = -1;
   };
   std::vector<Change> changes;
 };
 
-/// The oracle (DESIGN.md "The allocation"): each period the world solves the
+/// The oracle (docs/design.md "Oracle"): each period the world solves the
 /// allocation on ground truth and scores the UAVs' claimed slots on it.
 struct OracleRecord {
-  int64_t periods = 0;            ///< ticks with a complete set of claims and targets
-  int64_t scored = 0;             ///< of those, the claims were a complete, feasible slot assignment
-  int64_t optimal = 0;            ///< scored and within 1e-6 of the optimum
-  double gap_sum = 0;             ///< sum over scored periods of (cost - optimum) / optimum
+  int64_t periods = 0;  ///< ticks with a complete set of claims and targets
+  int64_t scored = 0;   ///< of those, the claims were a complete, feasible slot assignment
+  int64_t optimal = 0;  ///< scored and within 1e-6 of the optimum
+  double gap_sum = 0;   ///< sum over scored periods of (cost - optimum) / optimum
   double gap_max = 0;
   std::map<std::string, int64_t> unscored;  ///< reason -> periods
 };
@@ -95,9 +93,9 @@ struct RunRecord {
   int64_t ticks = 0;
   double sim_time = 0;  ///< s
   MissionState state = MissionState::Running;
-  std::string reason;                     ///< "all targets captured", "collision", "timeout", ...
-  std::string failure_detail;             ///< one line naming what failed, empty on success
-  std::optional<double> time_to_roundup;  ///< s
+  std::string reason;                                 ///< "all targets captured", "collision", "timeout", ...
+  std::string failure_detail;                         ///< one line naming what failed, empty on success
+  std::optional<double> time_to_roundup;              ///< s
   std::map<int, std::optional<double>> capture_time;  ///< target id -> first capture, s
   CollisionCounts collisions;
   double min_clearance_uav_uav = kNone;       ///< m, surface to surface
@@ -106,7 +104,7 @@ struct RunRecord {
   std::vector<UavStats> uavs;                 ///< ascending id
   ClaimAgreement agreement;
   OracleRecord oracle;
-  uint64_t auction_bids = 0;      ///< method auction: bids placed by all UAVs
+  uint64_t auction_bids = 0;  ///< method auction: bids placed by all UAVs
   std::vector<int> uavs_lost;
   std::vector<int> uavs_removed;
   std::vector<Body> bodies;                          ///< final state

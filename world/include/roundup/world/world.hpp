@@ -20,14 +20,14 @@ struct Body {
   int id = 0;
   Role role = Role::Mission;
   Vec2 position{0, 0};
-  double heading = 0;       ///< rad
-  double speed = 0;         ///< m/s, last applied v
-  double omega = 0;         ///< rad/s, last applied omega
+  double heading = 0;  ///< rad
+  double speed = 0;    ///< m/s, last applied v
+  double omega = 0;    ///< rad/s, last applied omega
   double radius = 1;
-  bool alive = true;        ///< false once lost (removed) or landed
-  bool lost = false;        ///< its process was declared lost
-  bool landed = false;      ///< target taken out after capture (on_capture: land)
-  int assigned_target = -1; ///< from its latest claim (mission UAVs)
+  bool alive = true;         ///< false once lost (removed) or landed
+  bool lost = false;         ///< its process was declared lost
+  bool landed = false;       ///< target taken out after capture (on_capture: land)
+  int assigned_target = -1;  ///< from its latest claim (mission UAVs)
   Vec2 start{0, 0};
 };
 
@@ -126,9 +126,9 @@ class World {
 
  private:
   /// The oracle for the claims of this tick, and the true clusters (the
-  /// start of step(), on the state the claims were decided on).
+  /// start of step(), on the state the claims were decided on; oracle.cpp).
   void score_allocation();
-  // The implementation's state; see world.cpp.
+  // The implementation's state; see world_impl.hpp.
   Params p_;
   int64_t tick_ = 0;
   MissionState state_ = MissionState::Running;
@@ -142,11 +142,25 @@ class World {
 
   Body& body_ref(int id);
   void emit(int64_t tick, const std::string& kind, int uav_id, const std::string& detail);
+  /// The referee (referee.cpp): collisions, captures, the end of the mission.
   void referee(int64_t now);
-  void end_mission(int64_t now, MissionState state, const std::string& reason,
-                   const std::string& detail);
+  /// New contacts of this tick as collision events; returns the first one
+  /// involving a mission UAV ("" if none), which fails the mission.
+  std::string referee_collisions(int64_t now);
+  /// Enclosures held for t_hold become captures; broken ones are lost again.
+  void referee_captures(int64_t now);
+  /// Success (every remaining target captured), no targets left, or timeout.
+  void referee_mission_end(int64_t now);
+  void end_mission(int64_t now, MissionState state, const std::string& reason, const std::string& detail);
   void track_clearances();
   void record_tick();
+  /// step() of one body: a lost one hovers (and is removed in time), a live
+  /// one flies its command of this tick, or holds its previous one.
+  void hover_lost(Body& b, int64_t now);
+  Command command_for(const Body& b, const std::map<int, Command>& cmds);
+  void fly(Body& b, const Command& c);
+  /// Dynamic obstacles: velocity redrawn every redraw_period, reflected at the walls.
+  void move_obstacles();
 
   struct Impl;
   std::shared_ptr<Impl> impl_;

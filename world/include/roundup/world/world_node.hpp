@@ -8,16 +8,16 @@
 #include <memory>
 #include <string>
 
-#include "roundup/common/dds_node.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace roundup::world {
 
 struct WorldOptions {
-  std::string scenario_path;     ///< resolved scenario YAML
+  std::string scenario_path;           ///< resolved scenario YAML
   std::vector<std::string> overrides;  ///< --set key=value
   int domain = 0;
-  std::string out_dir;           ///< where the run's outputs go ("" = none)
-  double startup_timeout = 30.0; ///< s for every process to report ready
+  std::string out_dir;            ///< where the run's outputs go ("" = none)
+  double startup_timeout = 30.0;  ///< s for every process to report ready
 };
 
 class WorldApp : public dds::NodeApp {

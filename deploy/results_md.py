@@ -78,10 +78,10 @@ def collision_paragraph(rows, methods):
             "can be reached by the moving one before it gets out; the safety layer's escape rule, which frees "
             "pursuers stuck next to a static obstacle, can also misjudge a noisy sensed gap. These seeds are "
             "among those most changes were chosen on: on seeds no change was chosen on, hungarian still has a "
-            "collision in a few of every thousand runs with moving obstacles (the measured rates: README, "
-            "\"Status\"). Every "
+            "collision in a few of every thousand runs with moving obstacles (the measured rates: "
+            "docs/experiments/2026-12-21-tree-on-fresh-seeds.md). Every "
             "change, the variants tried and not kept, and the traced collisions, with their numbers: "
-            "docs/design-notes.md, \"Open problems\", \"Safety horizon\" and \"Obstacle model\".")
+            "docs/open-problems.md and docs/experiments/.")
 
 
 def main():
@@ -157,11 +157,11 @@ def main():
             w(f"- Smoothing, formation escape, {meth}: failures {fr:.1f} % raw vs {fs:.1f} % with the online Bezier "
               "smoothing (the paper: 20 % -> 2 %).")
     w("")
-    w("Why we differ from the paper, as far as we know (details in docs/design-notes.md):")
+    w("Why we differ from the paper, as far as we know (details in docs/design.md, \"Deviations from the papers\"):")
     w("")
     w("- **Dispersed escape among obstacles is our hardest case.** The rule asks for all three rings to "
       "hold at the same time, and each target flees on its own. What the failed runs showed, and what we "
-      "changed (docs/design-notes.md, each with its 1200-run measurement): a target nobody had sensed (60 m "
+      "changed (docs/experiments/, each with its measurement): a target nobody had sensed (60 m "
       "range) while the spare pursuers piled onto the known ones (now k pursuers per unseen live target "
       "search, flying to the parts of the arena the swarm has seen least recently, which reach the "
       "corners where such targets sat); pairs of hovering pursuers that could never move again, each nose a little towards the "

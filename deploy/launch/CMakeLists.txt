@@ -1,5 +1,6 @@
 # roundup-launch: spawns and supervises the processes of one run.
-add_library(roundup_launch_lib STATIC launcher.cpp faults.cpp fault_log.cpp)
+add_library(roundup_launch_lib STATIC launcher.cpp launch_plan.cpp run_env.cpp observer.cpp supervisor.cpp
+  child.cpp shm.cpp outcome.cpp run_summary.cpp faults.cpp fault_log.cpp)
 target_include_directories(roundup_launch_lib PUBLIC .)
 # roundup_world_core: the launcher checks that the starts fit before spawning.
 target_link_libraries(roundup_launch_lib PUBLIC roundup_dds PRIVATE roundup_world_core nlohmann_json::nlohmann_json)

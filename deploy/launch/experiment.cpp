@@ -113,10 +113,9 @@ std::string csv_line(const RunRow& r) {
   std::replace(failure.begin(), failure.end(), '"', '\'');
   std::ostringstream s;
   s << r.scenario << ',' << r.variant << ',' << r.method << ',' << r.seed << ',' << (r.success ? 1 : 0) << ','
-    << opt(r.time_to_roundup, 1) << ',' << r.collisions << ',' << r.switches << ',' << opt(r.path_length, 1)
-    << ',' << opt(r.smoothness, 2) << ',' << opt(r.clearance_uav, 2) << ',' << opt(r.clearance_obstacle, 2)
-    << ',' << opt(r.agreement, 4) << ',' << opt(r.oracle_gap, 4) << ',' << fmt(r.wall_s, 3) << ",\""
-    << failure << '"';
+    << opt(r.time_to_roundup, 1) << ',' << r.collisions << ',' << r.switches << ',' << opt(r.path_length, 1) << ','
+    << opt(r.smoothness, 2) << ',' << opt(r.clearance_uav, 2) << ',' << opt(r.clearance_obstacle, 2) << ','
+    << opt(r.agreement, 4) << ',' << opt(r.oracle_gap, 4) << ',' << fmt(r.wall_s, 3) << ",\"" << failure << '"';
   return s.str();
 }
 
@@ -152,7 +151,8 @@ std::string markdown_table(const std::vector<RunRow>& rows) {
     g.agree.add(r.agreement);
     g.gap.add(r.oracle_gap);
   }
-  const bool variants = std::any_of(groups.begin(), groups.end(), [](const Group& g) { return g.variant != "default"; });
+  const bool variants =
+      std::any_of(groups.begin(), groups.end(), [](const Group& g) { return g.variant != "default"; });
   std::ostringstream s;
   s << "| scenario |" << (variants ? " variant |" : "")
     << " method | runs | success | 95 % CI | time to roundup (s) | runs with a collision | switches / run |"
@@ -162,13 +162,12 @@ std::string markdown_table(const std::vector<RunRow>& rows) {
   for (const Group& g : groups) {
     const Interval ci = wilson(g.ok, g.n);
     const std::string time = g.time.n ? fmt(g.time.mean(), 1) + " ± " + fmt(g.time.std(), 1) : "–";
-    s << "| " << g.scenario << " |" << (variants ? " " + g.variant + " |" : "") << ' ' << g.method << " | "
-      << g.n << " | " << fmt(100.0 * static_cast<double>(g.ok) / static_cast<double>(std::max(1L, g.n)), 1)
-      << " % | " << fmt(100 * ci.lo, 1) << "–" << fmt(100 * ci.hi, 1) << " % | " << time << " | " << g.collided
-      << " | " << cell(g.switches, 1) << " | " << cell(g.path, 0) << " | " << cell(g.smooth, 1) << " | "
-      << (g.clear_uav.n ? fmt(g.clear_uav.min, 2) : "–") << " | "
-      << (g.clear_obs.n ? fmt(g.clear_obs.min, 2) : "–") << " | " << cell(g.agree, 3) << " | "
-      << (g.gap.n ? fmt(100 * g.gap.mean(), 2) + " %" : "–") << " |\n";
+    s << "| " << g.scenario << " |" << (variants ? " " + g.variant + " |" : "") << ' ' << g.method << " | " << g.n
+      << " | " << fmt(100.0 * static_cast<double>(g.ok) / static_cast<double>(std::max(1L, g.n)), 1) << " % | "
+      << fmt(100 * ci.lo, 1) << "–" << fmt(100 * ci.hi, 1) << " % | " << time << " | " << g.collided << " | "
+      << cell(g.switches, 1) << " | " << cell(g.path, 0) << " | " << cell(g.smooth, 1) << " | "
+      << (g.clear_uav.n ? fmt(g.clear_uav.min, 2) : "–") << " | " << (g.clear_obs.n ? fmt(g.clear_obs.min, 2) : "–")
+      << " | " << cell(g.agree, 3) << " | " << (g.gap.n ? fmt(100 * g.gap.mean(), 2) + " %" : "–") << " |\n";
   }
   return s.str();
 }
@@ -234,8 +233,8 @@ std::string paired_table(const std::vector<RunRow>& rows) {
   s << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Pair& p : pairs) {
     s << "| " << p.scenario << " | " << p.variant << " | " << p.method << " | " << p.n << " | " << p.won << " | "
-      << p.lost << " | " << fmt(sign_test_p(p.won, p.lost), 3) << " | " << p.coll_more << " | " << p.coll_fewer
-      << " | " << fmt(sign_test_p(p.coll_more, p.coll_fewer), 3) << " |\n";
+      << p.lost << " | " << fmt(sign_test_p(p.won, p.lost), 3) << " | " << p.coll_more << " | " << p.coll_fewer << " | "
+      << fmt(sign_test_p(p.coll_more, p.coll_fewer), 3) << " |\n";
   }
   return s.str();
 }
@@ -260,13 +259,15 @@ std::string success_chart_svg(const std::vector<RunRow>& rows, const std::string
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\""
     << fmt(width, 0) << "\" height=\"" << fmt(height, 0) << "\" viewBox=\"0 0 " << fmt(width, 0) << ' '
-    << fmt(height, 0) << "\" font-family=\"Helvetica, Arial, sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
-  o << "<text x=\"" << fmt(width / 2, 1) << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" << title << "</text>\n";
+    << fmt(height, 0)
+    << "\" font-family=\"Helvetica, Arial, sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
+  o << "<text x=\"" << fmt(width / 2, 1) << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" << title
+    << "</text>\n";
   for (int pct = 0; pct <= 100; pct += 20) {
     o << "<line x1=\"" << left << "\" x2=\"" << fmt(width - 20, 1) << "\" y1=\"" << fmt(y(pct / 100.0), 1) << "\" y2=\""
       << fmt(y(pct / 100.0), 1) << "\" stroke=\"" << (pct ? "#e5e5e5" : "#000") << "\"/>\n";
-    o << "<text x=\"" << left - 6 << "\" y=\"" << fmt(y(pct / 100.0) + 4, 1) << "\" text-anchor=\"end\" font-size=\"10\">"
-      << pct << " %</text>\n";
+    o << "<text x=\"" << left - 6 << "\" y=\"" << fmt(y(pct / 100.0) + 4, 1)
+      << "\" text-anchor=\"end\" font-size=\"10\">" << pct << " %</text>\n";
   }
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const double x0 = left + 10 + static_cast<double>(c) * (group_w + outer);
@@ -277,22 +278,25 @@ std::string success_chart_svg(const std::vector<RunRow>& rows, const std::string
       const double rate = static_cast<double>(ok) / static_cast<double>(n);
       const Interval ci = wilson(ok, n);
       const double x = x0 + static_cast<double>(m) * (bar + inner);
-      o << "<rect class=\"bar\" data-cell=\"" << cells[c] << "\" data-method=\"" << methods[m] << "\" x=\""
-        << fmt(x, 1) << "\" y=\"" << fmt(y(rate), 1) << "\" width=\"" << bar << "\" height=\""
-        << fmt(plot_h * rate, 1) << "\" fill=\"" << colours[m % 6] << "\"><title>" << cells[c] << ", "
-        << methods[m] << ": " << ok << "/" << n << "</title></rect>\n";
+      o << "<rect class=\"bar\" data-cell=\"" << cells[c] << "\" data-method=\"" << methods[m] << "\" x=\"" << fmt(x, 1)
+        << "\" y=\"" << fmt(y(rate), 1) << "\" width=\"" << bar << "\" height=\"" << fmt(plot_h * rate, 1)
+        << "\" fill=\"" << colours[m % 6] << "\"><title>" << cells[c] << ", " << methods[m] << ": " << ok << "/" << n
+        << "</title></rect>\n";
       o << "<path class=\"ci\" d=\"M" << fmt(x + bar / 2, 1) << ',' << fmt(y(ci.lo), 1) << " V" << fmt(y(ci.hi), 1)
-        << " M" << fmt(x + 2, 1) << ',' << fmt(y(ci.hi), 1) << " H" << fmt(x + bar - 2, 1) << " M" << fmt(x + 2, 1) << ','
-        << fmt(y(ci.lo), 1) << " H" << fmt(x + bar - 2, 1) << "\" stroke=\"#000\" stroke-width=\"1\" fill=\"none\"/>\n";
+        << " M" << fmt(x + 2, 1) << ',' << fmt(y(ci.hi), 1) << " H" << fmt(x + bar - 2, 1) << " M" << fmt(x + 2, 1)
+        << ',' << fmt(y(ci.lo), 1) << " H" << fmt(x + bar - 2, 1)
+        << "\" stroke=\"#000\" stroke-width=\"1\" fill=\"none\"/>\n";
     }
     const double cx = x0 + group_w / 2, cy = top + plot_h + 10;
-    o << "<text x=\"" << fmt(cx, 1) << "\" y=\"" << fmt(cy, 1) << "\" font-size=\"10\" text-anchor=\"end\" transform=\"rotate(-45 "
-      << fmt(cx, 1) << ' ' << fmt(cy, 1) << ")\">" << cells[c] << "</text>\n";
+    o << "<text x=\"" << fmt(cx, 1) << "\" y=\"" << fmt(cy, 1)
+      << "\" font-size=\"10\" text-anchor=\"end\" transform=\"rotate(-45 " << fmt(cx, 1) << ' ' << fmt(cy, 1) << ")\">"
+      << cells[c] << "</text>\n";
   }
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const double x = left + static_cast<double>(m) * 120, yy = height - 18;
-    o << "<rect x=\"" << fmt(x, 1) << "\" y=\"" << fmt(yy - 10, 1) << "\" width=\"12\" height=\"12\" fill=\"" << colours[m % 6]
-      << "\"/><text x=\"" << fmt(x + 18, 1) << "\" y=\"" << fmt(yy, 1) << "\" font-size=\"12\">" << methods[m] << "</text>\n";
+    o << "<rect x=\"" << fmt(x, 1) << "\" y=\"" << fmt(yy - 10, 1) << "\" width=\"12\" height=\"12\" fill=\""
+      << colours[m % 6] << "\"/><text x=\"" << fmt(x + 18, 1) << "\" y=\"" << fmt(yy, 1) << "\" font-size=\"12\">"
+      << methods[m] << "</text>\n";
   }
   o << "<text x=\"" << fmt(left + static_cast<double>(methods.size()) * 120, 1) << "\" y=\"" << fmt(height - 8, 1)
     << "\" font-size=\"11\" fill=\"#444\">whiskers: Wilson 95 % interval</text>\n";
@@ -311,7 +315,8 @@ std::vector<RunRow> run_experiment(const ExperimentSpec& spec, const std::functi
     const std::string name = std::filesystem::path(path).stem().string();
     for (const auto& v : spec.variants)
       for (const auto& m : spec.methods)
-        for (int s = 0; s < spec.seeds; ++s) jobs.push_back(Job{path, name, m, &v, spec.first_seed + static_cast<uint64_t>(s)});
+        for (int s = 0; s < spec.seeds; ++s)
+          jobs.push_back(Job{path, name, m, &v, spec.first_seed + static_cast<uint64_t>(s)});
   }
   // Validate every (scenario, variant, method) once before any run, so a bad
   // file or override fails at once with its message.

@@ -25,8 +25,8 @@ struct ExperimentSpec {
   std::vector<Variant> variants{Variant{}};
   uint64_t first_seed = 1;
   int seeds = 100;
-  int jobs = 2;                        ///< worker threads
-  std::vector<std::string> sets;       ///< applied to every run, before the variant's
+  int jobs = 2;                   ///< worker threads
+  std::vector<std::string> sets;  ///< applied to every run, before the variant's
 };
 
 /// One run's figures (a row of results.csv).
@@ -34,22 +34,22 @@ struct RunRow {
   std::string scenario, variant, method;
   uint64_t seed = 0;
   bool success = false;
-  std::optional<double> time_to_roundup;  ///< s
-  int collisions = 0;                     ///< involving a mission UAV
-  long switches = 0;                      ///< allocation switches, all mission UAVs
-  std::optional<double> path_length;      ///< m, mean over mission UAVs
-  std::optional<double> smoothness;       ///< rad, mean total turning of a mission UAV
-  std::optional<double> clearance_uav;    ///< m, minimum UAV-UAV distance (surfaces)
+  std::optional<double> time_to_roundup;     ///< s
+  int collisions = 0;                        ///< involving a mission UAV
+  long switches = 0;                         ///< allocation switches, all mission UAVs
+  std::optional<double> path_length;         ///< m, mean over mission UAVs
+  std::optional<double> smoothness;          ///< rad, mean total turning of a mission UAV
+  std::optional<double> clearance_uav;       ///< m, minimum UAV-UAV distance (surfaces)
   std::optional<double> clearance_obstacle;  ///< m, minimum UAV-obstacle distance
-  std::optional<double> agreement;        ///< claim agreement rate
-  std::optional<double> oracle_gap;       ///< mean optimality gap against the oracle
+  std::optional<double> agreement;           ///< claim agreement rate
+  std::optional<double> oracle_gap;          ///< mean optimality gap against the oracle
   double wall_s = 0;
-  std::string failure;                    ///< why it failed (empty on success)
+  std::string failure;  ///< why it failed (empty on success)
 };
 
 /// The figures of one run from its summary.json text.
-RunRow row_from_summary(const std::string& summary_json, const std::string& scenario,
-                        const std::string& variant, const std::string& method, uint64_t seed);
+RunRow row_from_summary(const std::string& summary_json, const std::string& scenario, const std::string& variant,
+                        const std::string& method, uint64_t seed);
 
 /// Wilson score interval for k successes in n trials (z = 1.96).
 struct Interval {
@@ -87,7 +87,6 @@ std::string success_chart_svg(const std::vector<RunRow>& rows, const std::string
 
 /// Runs everything; `progress(done, total)` is called after each run (from
 /// the worker threads, serialised). Rows come back in spec order.
-std::vector<RunRow> run_experiment(const ExperimentSpec& spec,
-                                   const std::function<void(int, int)>& progress = {});
+std::vector<RunRow> run_experiment(const ExperimentSpec& spec, const std::function<void(int, int)>& progress = {});
 
 }  // namespace roundup::launch

@@ -23,9 +23,9 @@ using steady_time = std::chrono::steady_clock::time_point;
 
 struct FaultRecord {
   Fault fault;
-  int64_t tick = -1;   ///< newest clock tick the launcher had seen when it injected
+  int64_t tick = -1;  ///< newest clock tick the launcher had seen when it injected
   steady_time wall{};
-  pid_t pid = -1;      ///< the process signalled, or the new one of a restart
+  pid_t pid = -1;  ///< the process signalled, or the new one of a restart
 };
 
 /// How a child ended, for the report.
@@ -58,13 +58,14 @@ class FaultLog {
              bool world_killed, std::size_t n_injected) const;
 
  private:
+  class Report;  // reads the record against the world's events (fault_log.cpp)
   struct ClaimRec {
     uint64_t digest;
     int target;
   };
   Params p_;
-  std::map<int64_t, std::vector<int>> live_;    // tick -> live ids
-  std::map<int64_t, steady_time> seen_;         // tick -> when the launcher saw it first
+  std::map<int64_t, std::vector<int>> live_;  // tick -> live ids
+  std::map<int64_t, steady_time> seen_;       // tick -> when the launcher saw it first
   std::map<int64_t, std::map<int, ClaimRec>> claims_;
   std::vector<FaultRecord> records_;
   std::map<pid_t, steady_time> exits_;

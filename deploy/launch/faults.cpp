@@ -12,11 +12,16 @@ namespace roundup::launch {
 
 const char* to_string(Fault::Kind k) {
   switch (k) {
-    case Fault::Kill: return "kill";
-    case Fault::Term: return "term";
-    case Fault::Restart: return "restart";
-    case Fault::Stop: return "stop";
-    case Fault::Cont: return "cont";
+    case Fault::Kill:
+      return "kill";
+    case Fault::Term:
+      return "term";
+    case Fault::Restart:
+      return "restart";
+    case Fault::Stop:
+      return "stop";
+    case Fault::Cont:
+      return "cont";
   }
   return "?";
 }
@@ -83,24 +88,24 @@ std::vector<Fault> check_faults(std::vector<Fault> faults, const Params& p) {
   enum State { Up, Down, Stopped };
   std::map<std::string, State> state;  // process name -> at the fault's time (Up if not listed)
   for (const Fault& f : faults) {
-    const std::string what = flag(f.kind) + " " + f.role + (f.role == "world" ? "" : ":" + std::to_string(f.id)) +
-                             "@" + num(f.at_s);
+    const std::string what =
+        flag(f.kind) + " " + f.role + (f.role == "world" ? "" : ":" + std::to_string(f.id)) + "@" + num(f.at_s);
     if (f.at_s < 0 || f.at_s >= p.time.t_max)
       throw std::invalid_argument(what + ": T must be in [0, time.t_max = " + num(p.time.t_max) + ") s");
     if (f.role == "agent" && (f.id < mission_id(0) || f.id > mission_id(p.uav.count - 1)))
       throw std::invalid_argument(what + ": scenario '" + p.name + "' has mission UAVs " +
                                   std::to_string(mission_id(0)) + ".." + std::to_string(mission_id(p.uav.count - 1)));
-    if (f.role == "target" &&
-        (p.target.count <= 0 || f.id < target_id(0) || f.id > target_id(p.target.count - 1)))
-      throw std::invalid_argument(what + ": scenario '" + p.name + "' has targets " +
-                                  (p.target.count > 0 ? std::to_string(target_id(0)) + ".." +
-                                                            std::to_string(target_id(p.target.count - 1))
-                                                      : std::string("none")));
+    if (f.role == "target" && (p.target.count <= 0 || f.id < target_id(0) || f.id > target_id(p.target.count - 1)))
+      throw std::invalid_argument(
+          what + ": scenario '" + p.name + "' has targets " +
+          (p.target.count > 0 ? std::to_string(target_id(0)) + ".." + std::to_string(target_id(p.target.count - 1))
+                              : std::string("none")));
     if (f.role == "world" && f.kind == Fault::Restart)
       throw std::invalid_argument(what + ": the world cannot be restarted (it is the run's only integrator)");
     if (f.role == "world" && f.kind == Fault::Stop)
-      throw std::invalid_argument(what + ": the world cannot be stopped (its clock would stop with it; "
-                                         "stop an agent or a target)");
+      throw std::invalid_argument(what +
+                                  ": the world cannot be stopped (its clock would stop with it; "
+                                  "stop an agent or a target)");
     State& s = state[process_name(f)];
     const std::string name = process_name(f);
     switch (f.kind) {
@@ -112,8 +117,9 @@ std::vector<Fault> check_faults(std::vector<Fault> faults, const Params& p) {
         break;
       case Fault::Cont:
         if (s != Stopped)
-          throw std::invalid_argument(what + ": " + name + " is not stopped at that time (a cont needs an "
-                                                           "earlier --stop)");
+          throw std::invalid_argument(what + ": " + name +
+                                      " is not stopped at that time (a cont needs an "
+                                      "earlier --stop)");
         s = Up;
         break;
       case Fault::Stop:
@@ -139,8 +145,8 @@ std::vector<Fault> chaos_faults(int n, uint64_t seed, const Params& p, double fr
     throw std::invalid_argument("--chaos-window " + num(from_s) + ":" + num(to_s) +
                                 ": expected FROM <= TO in [0, time.t_max = " + num(p.time.t_max) + ") s");
   if (n < 0 || n > p.uav.count)
-    throw std::invalid_argument("--chaos " + std::to_string(n) + ": must be in [0, uav.count = " +
-                                std::to_string(p.uav.count) + "]");
+    throw std::invalid_argument("--chaos " + std::to_string(n) +
+                                ": must be in [0, uav.count = " + std::to_string(p.uav.count) + "]");
   Rng rng(seed, 0xC4A05);
   std::vector<int> ids;
   for (int i = 0; i < p.uav.count; ++i) ids.push_back(mission_id(i));

@@ -18,8 +18,9 @@ int main(int argc, char** argv) {
   int domain = 0;
   bool bench = false, quiet = false, no_out = false;
   std::vector<std::string> sets;
-  CLI::App app{"roundup-sim: run one roundup mission in one process (the same cores as the DDS processes, "
-               "lockstep over memory); prints summary.json and writes the output folder of roundup-launch"};
+  CLI::App app{
+      "roundup-sim: run one roundup mission in one process (the same cores as the DDS processes, "
+      "lockstep over memory); prints summary.json and writes the output folder of roundup-launch"};
   app.add_option("scenario", scenario, "scenario YAML file")->required();
   auto* seed_opt = app.add_option("--seed", seed, "random seed");
   auto* method_opt = app.add_option("--method", method, "hungarian, auction or greedy")

@@ -4,7 +4,7 @@
      UDPv4 for discovery and for peers on other hosts, multicast discovery
      (SIMPLE) on the process's domain. Use: one host, best throughput.
      Lease, announcements and names are set by the processes themselves
-     (common/src/dds_node.cpp) and override what a profile says. -->
+     (common/dds/src/node.cpp) and override what a profile says. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>

@@ -17,7 +17,6 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", level, "debug, info, warn or error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   if (const int rc = roundup::parse_process_options(app, argc, argv); rc >= 0) return rc;
-  return roundup::tools::run_tool("discovery-server", level, [&](const auto& stop) {
-    return roundup::tools::run_discovery_server(opt, stop);
-  });
+  return roundup::tools::run_tool("discovery-server", level,
+                                  [&](const auto& stop) { return roundup::tools::run_discovery_server(opt, stop); });
 }

@@ -76,23 +76,23 @@ int list(const EchoOptions& opt, const std::atomic<bool>& stop) {
     j["domain"] = opt.domain;
     j["participants"] = json::array();
     for (const auto& p : peers)
-      j["participants"].push_back({{"name", p.name}, {"role", p.role}, {"id", p.id}, {"vendor", p.vendor},
-                                   {"guid_prefix", p.guid_prefix}});
+      j["participants"].push_back(
+          {{"name", p.name}, {"role", p.role}, {"id", p.id}, {"vendor", p.vendor}, {"guid_prefix", p.guid_prefix}});
     j["topics"] = json::array();
     for (const auto& [name, t] : topics) {
       json jt{{"name", name}, {"types", t.types}, {"writers", json::array()}, {"readers", json::array()}};
       for (const auto* kind : {&t.writers, &t.readers})
         for (const auto* e : *kind)
-          jt[kind == &t.writers ? "writers" : "readers"].push_back(
-              {{"participant", pname(e->participant)}, {"reliable", e->reliable},
-               {"transient_local", e->transient_local}, {"deadline_s", e->deadline_s}});
+          jt[kind == &t.writers ? "writers" : "readers"].push_back({{"participant", pname(e->participant)},
+                                                                    {"reliable", e->reliable},
+                                                                    {"transient_local", e->transient_local},
+                                                                    {"deadline_s", e->deadline_s}});
       j["topics"].push_back(jt);
     }
     std::cout << j.dump() << std::endl;
     return kToolOk;
   }
-  std::printf("domain %d: %zu participants (besides this one), %zu topics\n", opt.domain, peers.size(),
-              topics.size());
+  std::printf("domain %d: %zu participants (besides this one), %zu topics\n", opt.domain, peers.size(), topics.size());
   std::printf("participants:\n");
   for (const auto& p : peers)
     std::printf("  %-22s role %-7s id %-4s %s  guid %s\n", p.name.c_str(), p.role.empty() ? "-" : p.role.c_str(),
@@ -157,13 +157,13 @@ int hz(const EchoOptions& opt, const std::atomic<bool>& stop) {
       if (c.samples == 0 && !final) continue;
       const double rate = span > 0 ? c.samples / span : 0, bw = span > 0 ? c.bytes / span : 0;
       if (opt.json) {
-        std::cout << json{{"t", since(t0)}, {"topic", n}, {"window_s", span}, {"samples", c.samples},
+        std::cout << json{{"t", since(t0)},   {"topic", n}, {"window_s", span},  {"samples", c.samples},
                           {"bytes", c.bytes}, {"hz", rate}, {"bytes_per_s", bw}, {"final", final}}
                          .dump()
                   << "\n";
       } else {
-        std::printf("%s%-20s %9.1f Hz %11.1f KiB/s  (%llu samples, %.0f B each)\n", final ? "total " : "",
-                    n.c_str(), rate, bw / 1024.0, static_cast<unsigned long long>(c.samples),
+        std::printf("%s%-20s %9.1f Hz %11.1f KiB/s  (%llu samples, %.0f B each)\n", final ? "total " : "", n.c_str(),
+                    rate, bw / 1024.0, static_cast<unsigned long long>(c.samples),
                     c.samples ? static_cast<double>(c.bytes) / c.samples : 0.0);
       }
     }

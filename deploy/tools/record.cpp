@@ -13,8 +13,8 @@
 #include <optional>
 #include <set>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "base64.hpp"
 #include "roundup.h"
@@ -103,18 +103,19 @@ int run_record(const RecordOptions& opt, const std::atomic<bool>& stop) {
             {"started_utc", started},
             {"duration_s", elapsed()},
             {"topics", json::object()}};
-  // The writers keep the last sample per UAV (DESIGN.md): an observer that
-  // falls behind a lockstep run at full speed (a loaded CPU) loses samples,
-  // the run does not wait for it. The clock has one sample per tick, so its
+  // The writers keep the last sample per UAV (docs/design.md "Topics and
+  // QoS"): an observer that falls behind a lockstep run at full speed (a
+  // loaded CPU) loses samples, the run does not wait for it. The clock has one sample per tick, so its
   // gaps say how much was lost.
   const int64_t missing = clock_ticks.empty() ? 0
-                                               : (*clock_ticks.rbegin() - *clock_ticks.begin() + 1) -
-                                                     static_cast<int64_t>(clock_ticks.size());
+                                              : (*clock_ticks.rbegin() - *clock_ticks.begin() + 1) -
+                                                    static_cast<int64_t>(clock_ticks.size());
   meta["clock_ticks_missing"] = missing;
   if (missing > 0)
-    spdlog::warn("{} clock ticks between the first and the last recorded one are missing: this recorder fell "
-                 "behind (keep-last writers do not wait for observers); record a realtime run to get them all",
-                 missing);
+    spdlog::warn(
+        "{} clock ticks between the first and the last recorded one are missing: this recorder fell "
+        "behind (keep-last writers do not wait for observers); record a realtime run to get them all",
+        missing);
   uint64_t total = 0;
   for (auto& [n, f] : files) {
     f->out.close();

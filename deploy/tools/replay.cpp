@@ -13,13 +13,13 @@
 #include <thread>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "base64.hpp"
 #include "roundup.h"
-#include "roundup/common/dds_node.hpp"
 #include "roundup/common/scenario.hpp"
+#include "roundup/dds/node.hpp"
 #include "roundup/world/report.hpp"
 #include "roundup/world/world.hpp"
 #include "tools.hpp"
@@ -114,9 +114,8 @@ int render(const ReplayOptions& opt, const json& meta) {
     r.rows.push_back(row);
   }
   if (r.rows.empty()) throw std::invalid_argument("the recording " + opt.dir + " has no roundup/state samples");
-  std::stable_sort(r.rows.begin(), r.rows.end(), [](const auto& a, const auto& b) {
-    return a.tick != b.tick ? a.tick < b.tick : a.id < b.id;
-  });
+  std::stable_sort(r.rows.begin(), r.rows.end(),
+                   [](const auto& a, const auto& b) { return a.tick != b.tick ? a.tick < b.tick : a.id < b.id; });
   // Best-effort state may hold a tick twice (never in one run, but a
   // recording of a replay can): keep the first of each (tick, id).
   r.rows.erase(std::unique(r.rows.begin(), r.rows.end(),

@@ -5,14 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/attributes/ServerAttributes.h>
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "roundupTypeObject.h"
 
@@ -34,11 +34,16 @@ std::string str(const T& v) {
 std::string vendor_name(const eprosima::fastrtps::rtps::VendorId_t& v) {
   const int id = (v[0] << 8) | v[1];
   switch (id) {
-    case 0x010f: return "eProsima";
-    case 0x0110: return "Eclipse Cyclone DDS";
-    case 0x0101: return "RTI Connext";
-    case 0x0102: return "OpenSplice";
-    case 0x0103: return "OpenDDS";
+    case 0x010f:
+      return "eProsima";
+    case 0x0110:
+      return "Eclipse Cyclone DDS";
+    case 0x0101:
+      return "RTI Connext";
+    case 0x0102:
+      return "OpenSplice";
+    case 0x0103:
+      return "OpenDDS";
     default: {
       char buf[16];
       std::snprintf(buf, sizeof buf, "vendor %02x.%02x", v[0], v[1]);
@@ -63,7 +68,7 @@ std::vector<uint8_t> serialize(fdds::TypeSupport& ts, const void* sample) {
 }
 
 Tap::Tap(int domain, const std::string& name) {
-  // The type objects first, as every roundup process does (dds_node.cpp):
+  // The type objects first, as every roundup process does (dds/src/node.cpp):
   // discovery of a remote endpoint looks its type up in this factory, and
   // without ours Fast DDS 2.9.1 crashes building a dynamic type of them.
   registerroundupTypes();
@@ -76,7 +81,8 @@ Tap::Tap(int domain, const std::string& name) {
   // must see all of them, so it is a SUPER_CLIENT of the same servers.
   auto& disc = pqos.wire_protocol().builtin.discovery_config;
   using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
-  if (disc.discoveryProtocol == DiscoveryProtocol_t::SIMPLE && !eprosima::fastdds::rtps::ros_discovery_server_env().empty()) {
+  if (disc.discoveryProtocol == DiscoveryProtocol_t::SIMPLE &&
+      !eprosima::fastdds::rtps::ros_discovery_server_env().empty()) {
     if (!eprosima::fastdds::rtps::load_environment_server_info(disc.m_DiscoveryServers))
       throw std::invalid_argument("ROS_DISCOVERY_SERVER='" + eprosima::fastdds::rtps::ros_discovery_server_env() +
                                   "' is not a list of IPv4:PORT");
@@ -85,8 +91,8 @@ Tap::Tap(int domain, const std::string& name) {
     disc.discoveryProtocol = DiscoveryProtocol_t::SUPER_CLIENT;
   }
   // Discovery callbacks only: no data status goes to the listener.
-  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pqos, this,
-                                                                                   fdds::StatusMask::none());
+  participant_ =
+      fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pqos, this, fdds::StatusMask::none());
   if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
   own_prefix_ = str(participant_->guid().guidPrefix);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/common/SerializedPayload.h>
 
-#include "roundup/common/dds_node.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace roundup::tools {
 
@@ -56,15 +56,15 @@ class Tap : public fdds::DomainParticipantListener {
   Tap(const Tap&) = delete;
   Tap& operator=(const Tap&) = delete;
 
-  /// A reader of topic k: the topic's reliability and durability (DESIGN.md),
+  /// A reader of topic k: the topic's reliability and durability (topics.hpp),
   /// keep-last `depth` per instance (keep-all for the event topic), or
   /// keep-all with room for a backlog of 10^6 samples when `depth` <= 0 (the
   /// recorder: a lockstep run writes faster than a sample is turned into
   /// JSON, and keep-last would drop the oldest).
   void subscribe(dds::TopicKind k, int depth = 64);
 
-  using SampleFn = std::function<void(dds::TopicKind, const void* sample, const fdds::SampleInfo& info,
-                                      fdds::TypeSupport& ts)>;
+  using SampleFn =
+      std::function<void(dds::TopicKind, const void* sample, const fdds::SampleInfo& info, fdds::TypeSupport& ts)>;
   /// Wait up to `timeout_s` for data (or wake()), then hand every sample
   /// taken from every reader to `fn`.
   void poll(double timeout_s, const SampleFn& fn);
@@ -76,10 +76,8 @@ class Tap : public fdds::DomainParticipantListener {
 
   void on_participant_discovery(fdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
-  void on_subscriber_discovery(fdds::DomainParticipant*,
-                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
-  void on_publisher_discovery(fdds::DomainParticipant*,
-                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
 
  private:
   struct Sub {

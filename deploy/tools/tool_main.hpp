@@ -12,8 +12,8 @@
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
 
-#include "roundup/common/cli.hpp"
-#include "roundup/common/process.hpp"
+#include "roundup/dds/cli.hpp"
+#include "roundup/dds/process.hpp"
 
 namespace roundup::tools {
 
@@ -35,8 +35,7 @@ inline void add_tool_options(CLI::App& app, int& domain, std::string& level) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
 }
 
-inline int run_tool(const std::string& name, const std::string& level,
-                    std::function<int(const std::atomic<bool>&)> f) {
+inline int run_tool(const std::string& name, const std::string& level, std::function<int(const std::atomic<bool>&)> f) {
   namespace flog = eprosima::fastdds::dds;
   flog::Log::ClearConsumers();
   flog::Log::RegisterConsumer(std::make_unique<flog::StdoutErrConsumer>());

@@ -20,14 +20,14 @@ enum ToolExit : int {
 
 struct EchoOptions {
   int domain = 0;
-  std::string topic;      ///< "state" or "roundup/state"; "" with --list / --hz = all
-  bool list = false;      ///< participants, topics, types and QoS
-  bool hz = false;        ///< rate and bandwidth per topic
-  bool json = false;      ///< --list / --hz as JSON
-  int id = -1;            ///< only samples of this uav_id
-  long count = -1;        ///< stop after this many samples (-1 = no limit)
-  double duration = -1;   ///< stop after this many seconds (-1: --list 2 s, else no limit)
-  double window = 1.0;    ///< --hz reporting period, s
+  std::string topic;     ///< "state" or "roundup/state"; "" with --list / --hz = all
+  bool list = false;     ///< participants, topics, types and QoS
+  bool hz = false;       ///< rate and bandwidth per topic
+  bool json = false;     ///< --list / --hz as JSON
+  int id = -1;           ///< only samples of this uav_id
+  long count = -1;       ///< stop after this many samples (-1 = no limit)
+  double duration = -1;  ///< stop after this many seconds (-1: --list 2 s, else no limit)
+  double window = 1.0;   ///< --hz reporting period, s
 };
 int run_echo(const EchoOptions& opt, const std::atomic<bool>& stop);
 
@@ -43,10 +43,10 @@ int run_record(const RecordOptions& opt, const std::atomic<bool>& stop);
 struct ReplayOptions {
   int domain = 0;
   std::string dir;
-  double rate = 1.0;      ///< 2 = twice as fast; 0 = as fast as possible
-  double delay = 1.0;     ///< s to wait for discovery before the first sample
+  double rate = 1.0;                ///< 2 = twice as fast; 0 = as fast as possible
+  double delay = 1.0;               ///< s to wait for discovery before the first sample
   std::vector<std::string> topics;  ///< empty = every recorded topic
-  std::string render;     ///< if set: write trajectories.csv/.svg of the recording there (no DDS)
+  std::string render;               ///< if set: write trajectories.csv/.svg of the recording there (no DDS)
 };
 int run_replay(const ReplayOptions& opt, const std::atomic<bool>& stop);
 

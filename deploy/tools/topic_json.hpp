@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "roundup/common/dds_node.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace roundup::tools {
 

@@ -1,0 +1,52 @@
+// The plan of one roundup-launch run, made from its options before anything
+// is spawned: the resolved scenario, the checked fault plan, the output
+// folder, the discovery server address and every child's command line. Each
+// step prints its own error and says the exit code to end with.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "child.hpp"
+#include "faults.hpp"
+#include "launcher.hpp"
+#include "roundup/common/params.hpp"
+
+namespace roundup::launch {
+
+struct RunPlan {
+  Params p;                   ///< the scenario with every override applied
+  std::vector<Fault> faults;  ///< --kill/--term/... and --chaos, checked, by time
+  std::string out_dir;        ///< the run's output folder
+  std::string resolved;       ///< OUT/scenario.yaml, what the world reads
+  std::string bin;            ///< folder of the roundup-* binaries
+  std::string ds_ip;          ///< discovery server address ("" = none)
+  int ds_port = 0;
+  std::vector<Child> children;  ///< world, mission UAVs, targets: not started yet
+};
+
+/// The --set overrides, then --seed, --method and --clock as overrides.
+std::vector<std::string> scenario_overrides(const LaunchOptions& opt);
+/// --out, or runs/<name>-seed<seed>-<method>.
+std::string output_folder(const LaunchOptions& opt, const Params& p);
+/// The command lines and log files of the world, every mission UAV and
+/// every target, in that order (the order they are spawned in).
+std::vector<Child> child_commands(const LaunchOptions& opt, const RunPlan& plan);
+/// The --plan listing of the faults.
+void print_fault_plan(std::ostream& out, const std::vector<Fault>& faults);
+
+/// The scenario (validated, its starts placed) and the faults against it.
+std::optional<int> load_run(const LaunchOptions& opt, RunPlan& plan);
+/// The output folder with logs/, the resolved scenario.yaml, no old summary.json.
+std::optional<int> prepare_output(const LaunchOptions& opt, RunPlan& plan);
+/// The --discovery-server address, the Fast DDS profile and the binaries.
+std::optional<int> check_environment(const LaunchOptions& opt, RunPlan& plan);
+
+/// Every step above and the children's command lines; with --plan, prints
+/// the fault plan and ends there (kLaunchSuccess). An exit code means: end
+/// the run with it (the error is printed); nullopt: spawn.
+std::optional<int> plan_launch(const LaunchOptions& opt, RunPlan& plan);
+
+}  // namespace roundup::launch

@@ -1,0 +1,31 @@
+// What every process of a roundup-launch run shares through its
+// environment: the Fast DDS transport (ROUNDUP_DDS_TRANSPORT) and, with
+// --discovery-server, the discovery server the launcher starts and every
+// process becomes a client of (ROS_DISCOVERY_SERVER).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "child.hpp"
+#include "launch_plan.hpp"
+
+namespace roundup::launch {
+
+/// The roundup-discovery-server process of a run (none without an address).
+class DiscoveryServer {
+ public:
+  /// Start it when plan.ds_ip is set and point ROS_DISCOVERY_SERVER at it.
+  /// An exit code if it could not start (the error is printed).
+  std::optional<int> start(const RunPlan& plan, bool batch);
+  /// Say whether it stopped during the run, and stop it.
+  void stop();
+
+ private:
+  Child server_;
+};
+
+/// ROUNDUP_DDS_TRANSPORT for --transport (shm: unset, Fast DDS's default).
+void set_transport(const std::string& transport);
+
+}  // namespace roundup::launch

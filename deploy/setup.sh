@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   librsvg2-bin python3
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-format
   cyclonedds-dev cyclonedds-tools iproute2 nftables
 )
 

@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# roundup_unit_test(NAME SOURCES... LIBS ...): one gtest executable, its
-# tests discovered into CTest with the label `unit`.
+# roundup_gtest(NAME LABEL SOURCES... LIBS ...): one gtest executable, its
+# tests discovered into CTest with the label LABEL.
 function(roundup_gtest name label)
   cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
@@ -11,12 +11,14 @@ function(roundup_gtest name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 endfunction()
 
+include(support/support.cmake)
 include(unit/allocator.cmake)
 include(unit/control.cmake)
 include(unit/world.cmake)
 include(unit/scenario.cmake)
 include(unit/validate.cmake)
 include(unit/tools.cmake)
+include(unit/launch.cmake)
 include(component/component.cmake)
 include(system/system.cmake)
 include(system/faults.cmake)
@@ -25,3 +27,4 @@ if(ROUNDUP_BUILD_BENCHMARKS)
   include(bench/bench.cmake)
 endif()
 include(interop/interop.cmake)
+include(style/style.cmake)

@@ -6,9 +6,9 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "roundup/allocator/allocation.hpp"
 #include "bench_inputs.hpp"
 #include "roundup/agent/decision.hpp"
+#include "roundup/allocator/allocation.hpp"
 #include "roundup/allocator/auction.hpp"
 #include "roundup/common/rng.hpp"
 
@@ -58,7 +58,8 @@ void bm_allocation_period(benchmark::State& state) {
   for (int j = 0; j < m; ++j) in.live_ids.push_back(target_id(j));
   in.frame.uav_id = 1;
   in.frame.position = pursuers[0];
-  for (int j = 0; j < m; ++j) in.frame.targets.push_back(Detection{target_id(j), targets[static_cast<std::size_t>(j)], Vec2(1, 0)});
+  for (int j = 0; j < m; ++j)
+    in.frame.targets.push_back(Detection{target_id(j), targets[static_cast<std::size_t>(j)], Vec2(1, 0)});
   int64_t tick = 1;
   for (auto _ : state) {
     in.frame.tick = tick;
@@ -69,7 +70,8 @@ void bm_allocation_period(benchmark::State& state) {
       pe.tick = tick - 1;
       pe.position = pursuers[static_cast<std::size_t>(i)];
       for (int j = 0; j < m; ++j)
-        pe.targets.push_back(TargetObservation{target_id(j), tick - 1, targets[static_cast<std::size_t>(j)], Vec2(1, 0)});
+        pe.targets.push_back(
+            TargetObservation{target_id(j), tick - 1, targets[static_cast<std::size_t>(j)], Vec2(1, 0)});
       in.peer_perceptions.push_back(std::move(pe));
     }
     auto out = core.step(in);
@@ -90,7 +92,8 @@ void bm_auction_to_quiescence(benchmark::State& state) {
   Rng rng(7);
   std::vector<allocator::PursuerState> ps;
   std::vector<allocator::TargetTrack> ts;
-  for (int i = 0; i < n; ++i) ps.push_back(allocator::PursuerState{i + 1, Vec2(rng.uniform(0, 200), rng.uniform(0, 200)), -1});
+  for (int i = 0; i < n; ++i)
+    ps.push_back(allocator::PursuerState{i + 1, Vec2(rng.uniform(0, 200), rng.uniform(0, 200)), -1});
   for (int j = 0; j < m; ++j) {
     allocator::TargetTrack t;
     t.id = target_id(j);

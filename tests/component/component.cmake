@@ -6,6 +6,4 @@
 #  - test_experiment.cpp: roundup-experiment's Wilson interval, table, runner
 roundup_gtest(test_component component
   SOURCES component/test_decision.cpp component/test_sim_runner.cpp component/test_experiment.cpp
-  LIBS roundup_agent_core roundup_sim_lib roundup_experiment_lib nlohmann_json::nlohmann_json)
-target_compile_definitions(test_component PRIVATE
-  ROUNDUP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  LIBS roundup_agent_core roundup_sim_lib roundup_experiment_lib nlohmann_json::nlohmann_json roundup_test_support)

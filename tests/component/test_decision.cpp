@@ -42,8 +42,8 @@ Detection det(int id, const Vec2& pos, const Vec2& vel = Vec2(0, 0)) {
   return d;
 }
 
-SensorFrame frame(int id, int64_t tick, const Vec2& pos, double heading,
-                  std::vector<Detection> targets = {}, std::vector<Detection> uavs = {}) {
+SensorFrame frame(int id, int64_t tick, const Vec2& pos, double heading, std::vector<Detection> targets = {},
+                  std::vector<Detection> uavs = {}) {
   SensorFrame f;
   f.uav_id = id;
   f.tick = tick;
@@ -71,9 +71,9 @@ void advance(Vec2& pos, double& heading, const Command& c, double dt) {
 
 std::string describe(const Claim& c) {
   std::ostringstream s;
-  s << "uav " << c.uav_id << " tick " << c.tick << ": target " << c.target_id << " cluster " << c.cluster
-    << " slot " << c.slot << " version " << c.version << " alloc digest " << c.allocation_digest
-    << " input digest " << c.input_digest;
+  s << "uav " << c.uav_id << " tick " << c.tick << ": target " << c.target_id << " cluster " << c.cluster << " slot "
+    << c.slot << " version " << c.version << " alloc digest " << c.allocation_digest << " input digest "
+    << c.input_digest;
   return s.str();
 }
 
@@ -159,10 +159,8 @@ TEST(DecisionAgreement, SameMessagesGiveSameAllocationAndDistinctSlots) {
     SCOPED_TRACE("tick " + std::to_string(k));
     // The two observers see the target a little differently (their own
     // noise); equal stamps, so fusion keeps uav 1's: both must do the same.
-    SensorFrame f1 = frame(1, k, x1, h1, {det(101, target + Vec2(0.3, -0.1), target_v)},
-                           {det(2, x2), det(3, x3)});
-    SensorFrame f2 = frame(2, k, x2, h2, {det(101, target + Vec2(-0.2, 0.4), target_v)},
-                           {det(1, x1), det(3, x3)});
+    SensorFrame f1 = frame(1, k, x1, h1, {det(101, target + Vec2(0.3, -0.1), target_v)}, {det(2, x2), det(3, x3)});
+    SensorFrame f2 = frame(2, k, x2, h2, {det(101, target + Vec2(-0.2, 0.4), target_v)}, {det(1, x1), det(3, x3)});
     DecisionInput in1, in2;
     in1.frame = f1;
     in2.frame = f2;
@@ -184,8 +182,8 @@ TEST(DecisionAgreement, SameMessagesGiveSameAllocationAndDistinctSlots) {
       ASSERT_TRUE(o2.allocated) << describe(o2.claim);
       EXPECT_EQ(o1.input_digest, o2.input_digest) << describe(o1.claim) << "\n" << describe(o2.claim);
       EXPECT_EQ(o1.claim.input_digest, o2.claim.input_digest);
-      EXPECT_EQ(o1.claim.allocation_digest, o2.claim.allocation_digest)
-          << describe(o1.claim) << "\n" << describe(o2.claim);
+      EXPECT_EQ(o1.claim.allocation_digest, o2.claim.allocation_digest) << describe(o1.claim) << "\n"
+                                                                        << describe(o2.claim);
       EXPECT_NE(o1.claim.allocation_digest, 0u);
       EXPECT_EQ(c1.picture().digest(), c2.picture().digest());
       EXPECT_EQ(o1.claim.version, o2.claim.version);
@@ -276,7 +274,7 @@ TEST(DecisionAgreement, ThreeCoresOnALockstepBusAgreeEveryTick) {
 // decision.cpp fuses the perceptions of tick k-1 (its own included). At tick
 // 0 nothing has been published, not even by itself, so there are no pursuers
 // and no allocation: the claim says "none" (version 0, digest 0, target -1),
-// and the UAV flies the search ring (the picture is still empty). Its own
+// and the UAV searches (the picture is still empty). Its own
 // detections go out in its perception. At tick 1 without any peer it
 // allocates from its own data only: one pursuer (itself) on the target it saw.
 TEST(DecisionTick0, NoAllocationAtTick0ThenOwnDataOnly) {
@@ -367,7 +365,7 @@ TEST(DecisionSinglePursuer, ClaimsTheTargetItSeesAndHeadsForItsSlot) {
 
 // ---------------------------------------------------------------------------
 // A pursuer hovering next to a static obstacle with its slot behind it
-// (dispersed-mixed seed 28, UAV 6, 2026-12-17, in a run with a fusion rule
+// (dispersed-mixed seed 28, UAV 6, in a run with a fusion rule
 // that was not kept: hovered for the last 44 s, and its target was never
 // captured): the committed turn (control.turn_after) takes it the long way
 // round and on to its slot; without it, it stays.
@@ -407,18 +405,17 @@ TEST(DecisionUnstick, ACommittedTurnTakesAHoveringPursuerRoundAnObstacleToItsSlo
 }
 
 // ---------------------------------------------------------------------------
-// No target known to anyone: the search ring.
+// No target known to anyone: the coverage search, or none (search_cell 0).
 
-TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
+TEST(DecisionSearch, SearchesWhenNoTargetIsKnown) {
   Params p = params(3, 1);
-  p.allocation.search_cell = 0;  // the ring, not the coverage search
   AgentCore c(2, p);
   const Vec2 centre(p.arena.width / 2, p.arena.height / 2);
-  Vec2 x = centre + Vec2(5, 0);
+  const Vec2 start = centre + Vec2(5, 0);
+  Vec2 x = start;
   double h = 0.0;
   DecisionInput in;
   in.live_ids = live(3, 1);
-  double v_last = 0;
   for (int64_t k = 0; k < 200; ++k) {
     in.frame = frame(2, k, x, h);
     const DecisionOutput o = c.step(in);
@@ -426,26 +423,34 @@ TEST(DecisionSearch, FliesTheSearchRingWhenNoTargetIsKnown) {
     EXPECT_TRUE(c.picture().empty());
     EXPECT_GT(o.terms.attraction.norm(), 0.0) << "tick " << k << ": no goal";
     EXPECT_GE(o.command.v, 0.0);
-    v_last = o.command.v;
     advance(x, h, o.command, p.time.dt);
   }
-  // Starting almost opposite its goal it turns at v_turn_min first (about
-  // 2.6 s), then flies; after 20 s it is on the ring of search_radius.
-  EXPECT_GT(v_last, p.control.v_turn_min);
-  EXPECT_NEAR((x - centre).norm(), p.allocation.search_radius, 10.0)
-      << "at (" << x.x() << ", " << x.y() << ")";
+  EXPECT_GT((x - start).norm(), 20.0) << "at (" << x.x() << ", " << x.y() << ")";
+}
+
+TEST(DecisionSearch, SearchCellZeroTurnsSearchOff) {
+  Params p = params(3, 1);
+  p.allocation.search_cell = 0;
+  AgentCore c(2, p);
+  Vec2 x(100, 100);
+  double h = 0.0;
+  DecisionInput in;
+  in.live_ids = live(3, 1);
+  for (int64_t k = 0; k < 50; ++k) {
+    in.frame = frame(2, k, x, h);
+    const DecisionOutput o = c.step(in);
+    EXPECT_EQ(o.terms.attraction.norm(), 0.0) << "tick " << k << ": a goal";
+    advance(x, h, o.command, p.time.dt);
+  }
 }
 
 // The own-position filter (noise.own_filter_gain, ours): fed fixes off by
-// N(0, sigma) per axis, a pursuer flying the search ring (turning all the
-// while) reports its position (its perception's) closer to the truth than
-// the fixes are, by about sqrt(alpha / (2 - alpha)) = 0.42 for alpha 0.3.
-// Its dead reckoning between fixes moves as the world does (along the
-// heading the command was given at, over every tick since the last frame
-// it got): with exact fixes it is exact too.
+// N(0, sigma) per axis, a pursuer flying the coverage search reports its position (its perception's) closer to the
+// truth than the fixes are, by about sqrt(alpha / (2 - alpha)) = 0.42 for alpha 0.3. Its dead reckoning between fixes
+// moves as the world does (along the heading the command was given at, over every tick since the last frame it got):
+// with exact fixes it is exact too.
 double own_position_rms(double gain, double sigma, double* raw_rms, int every = 1) {
   Params p = params(3, 1);
-  p.allocation.search_cell = 0;  // the ring: it turns all the time
   p.noise.own_filter_gain = gain;
   AgentCore c(2, p);
   Rng rng(7, 1);
@@ -490,7 +495,7 @@ TEST(DecisionOwnPosition, TheFilterNarrowsTheFixWhileTurning) {
 }
 
 // A live target that nobody senses: k pursuers beyond those the known
-// targets need are held back and fly the search ring, instead of piling onto
+// targets need are held back and search, instead of piling onto
 // the known targets (the pursuers the assignment needs least).
 TEST(DecisionSearch, SparePursuersSearchForATargetNobodySenses) {
   std::vector<Vec2> starts;
@@ -521,14 +526,14 @@ TEST(DecisionSearch, SparePursuersSearchForATargetNobodySenses) {
 }
 
 // A target that stays in a corner nobody has looked at (dispersed-static
-// seed 10: it was never sensed in 60 s): the coverage search finds it, the
-// ring of search_radius around the centre never comes within sensing range.
+// seed 10: it was never sensed in 60 s): the coverage search finds it;
+// without search (search_cell 0) nobody does.
 TEST(DecisionSearch, TheCoverageSearchFindsATargetInAFarCorner) {
   std::vector<Vec2> starts;
   for (int i = 0; i < 9; ++i) starts.push_back(Vec2(60 + 6.0 * (i % 3), 110 + 6.0 * (i / 3)));
   const std::map<int, Vec2> targets{{101, Vec2(70, 130)}, {102, Vec2(40, 100)}, {103, Vec2(188, 12)}};
   for (const double cell : {10.0, 0.0}) {
-    SCOPED_TRACE(cell > 0 ? "coverage search" : "search ring");
+    SCOPED_TRACE(cell > 0 ? "coverage search" : "no search");
     Params p = params(9, 3, Method::Hungarian);
     p.allocation.search_cell = cell;
     MiniSwarm s(p, starts, targets);
@@ -542,7 +547,7 @@ TEST(DecisionSearch, TheCoverageSearchFindsATargetInAFarCorner) {
     if (cell > 0) {
       EXPECT_GE(found, 0) << "target 103 not found in 60 s";
     } else {
-      EXPECT_EQ(found, -1) << "the ring was not expected to reach the corner";
+      EXPECT_EQ(found, -1) << "found without searching";
     }
   }
 }
@@ -646,8 +651,8 @@ TEST_P(DecisionFuzz, RandomFramesGiveSaneCommands) {
       pe.heading = rng.uniform(-kPi, kPi);
       const int m = static_cast<int>(rng.uniform() * 4);
       for (int j = 0; j < m; ++j)
-        pe.targets.push_back(TargetObservation{101 + j, k - 1 - static_cast<int64_t>(rng.uniform() * 3),
-                                               rpos(0), rvel(6)});
+        pe.targets.push_back(
+            TargetObservation{101 + j, k - 1 - static_cast<int64_t>(rng.uniform() * 3), rpos(0), rvel(6)});
       pe.claim.target_id = rng.uniform() < 0.3 ? -1 : 101 + static_cast<int>(rng.uniform() * 3);
       in.peer_perceptions.push_back(pe);
     }
@@ -732,51 +737,51 @@ TEST(ConflictRule, LowestCostThenLowestIdKeepsTheSlotWhateverTheOrder) {
 // rule's and not what the free optimum would have given anyway.
 TEST(ConflictRule, ContestedSlotIsSettledTheSameWayByBoth) {
   for (const int winner : {1, 2}) {
-  SCOPED_TRACE("winner " + std::to_string(winner));
-  const int loser = 3 - winner;
-  Params p = params(3, 1);
-  const std::map<int, Vec2> pos{{1, Vec2(60, 100)}, {2, Vec2(62, 104)}, {3, Vec2(140, 100)}};
-  const Vec2 target(100, 100);
-  std::map<int, AgentCore> cores;
-  for (int id = 1; id <= 3; ++id) cores.emplace(id, AgentCore(id, p));
-  // Tick 0: everyone perceives; tick 1: first allocation from those perceptions.
-  std::map<int, DecisionOutput> out;
-  std::map<int, Perception> perceptions;
-  for (int id = 1; id <= 3; ++id) {
-    DecisionInput in;
-    in.frame = frame(id, 0, pos.at(id), 0.0, {det(101, target)});
-    in.live_ids = {1, 2, 3, 101};
-    out[id] = cores.at(id).step(in);
-    perceptions[id] = out[id].perception;
-  }
-  // Tick 1, forged previous claims: 1 and 2 both on slot 0 of 101 (2 cheaper).
-  const std::vector<Claim> forged{claim_on(1, 101, 0, winner == 1 ? 15.0 : 20.0),
-                                  claim_on(2, 101, 0, winner == 2 ? 15.0 : 20.0), claim_on(3, 101, 2, 25.0)};
-  std::map<int, Claim> result;
-  for (int id = 1; id <= 3; ++id) {
-    DecisionInput in;
-    in.frame = frame(id, 1, pos.at(id), 0.0, {det(101, target)});
-    in.live_ids = {1, 2, 3, 101};
-    // The forged claims ride on the peers' perceptions, as claims do.
-    for (const auto& [o, pe] : perceptions)
-      if (o != id) {
-        Perception forged_pe = pe;
-        forged_pe.claim = summary_of(forged[static_cast<std::size_t>(o - 1)]);
-        in.peer_perceptions.push_back(forged_pe);
-      }
-    // Its own previous claim is what it claimed itself: replace it by the forged one.
-    AgentCore& core = cores.at(id);
-    core.set_previous_claim_for_test(forged[static_cast<std::size_t>(id - 1)]);
-    result[id] = core.step(in).claim;
-  }
-  EXPECT_EQ(result[winner].cluster, 101);
-  EXPECT_EQ(result[winner].slot, 0);
-  EXPECT_NE(result[loser].slot, 0);
-  EXPECT_EQ(result[1].allocation_digest, result[2].allocation_digest);
-  EXPECT_EQ(result[1].allocation_digest, result[3].allocation_digest);
-  for (int id = 1; id <= 3; ++id) EXPECT_EQ(result[id].conflicts_resolved, 1u) << id;
-  std::set<int> slots{result[1].slot, result[2].slot, result[3].slot};
-  EXPECT_EQ(slots.size(), 3u);
+    SCOPED_TRACE("winner " + std::to_string(winner));
+    const int loser = 3 - winner;
+    Params p = params(3, 1);
+    const std::map<int, Vec2> pos{{1, Vec2(60, 100)}, {2, Vec2(62, 104)}, {3, Vec2(140, 100)}};
+    const Vec2 target(100, 100);
+    std::map<int, AgentCore> cores;
+    for (int id = 1; id <= 3; ++id) cores.emplace(id, AgentCore(id, p));
+    // Tick 0: everyone perceives; tick 1: first allocation from those perceptions.
+    std::map<int, DecisionOutput> out;
+    std::map<int, Perception> perceptions;
+    for (int id = 1; id <= 3; ++id) {
+      DecisionInput in;
+      in.frame = frame(id, 0, pos.at(id), 0.0, {det(101, target)});
+      in.live_ids = {1, 2, 3, 101};
+      out[id] = cores.at(id).step(in);
+      perceptions[id] = out[id].perception;
+    }
+    // Tick 1, forged previous claims: 1 and 2 both on slot 0 of 101 (2 cheaper).
+    const std::vector<Claim> forged{claim_on(1, 101, 0, winner == 1 ? 15.0 : 20.0),
+                                    claim_on(2, 101, 0, winner == 2 ? 15.0 : 20.0), claim_on(3, 101, 2, 25.0)};
+    std::map<int, Claim> result;
+    for (int id = 1; id <= 3; ++id) {
+      DecisionInput in;
+      in.frame = frame(id, 1, pos.at(id), 0.0, {det(101, target)});
+      in.live_ids = {1, 2, 3, 101};
+      // The forged claims ride on the peers' perceptions, as claims do.
+      for (const auto& [o, pe] : perceptions)
+        if (o != id) {
+          Perception forged_pe = pe;
+          forged_pe.claim = summary_of(forged[static_cast<std::size_t>(o - 1)]);
+          in.peer_perceptions.push_back(forged_pe);
+        }
+      // Its own previous claim is what it claimed itself: replace it by the forged one.
+      AgentCore& core = cores.at(id);
+      core.set_previous_claim_for_test(forged[static_cast<std::size_t>(id - 1)]);
+      result[id] = core.step(in).claim;
+    }
+    EXPECT_EQ(result[winner].cluster, 101);
+    EXPECT_EQ(result[winner].slot, 0);
+    EXPECT_NE(result[loser].slot, 0);
+    EXPECT_EQ(result[1].allocation_digest, result[2].allocation_digest);
+    EXPECT_EQ(result[1].allocation_digest, result[3].allocation_digest);
+    for (int id = 1; id <= 3; ++id) EXPECT_EQ(result[id].conflicts_resolved, 1u) << id;
+    std::set<int> slots{result[1].slot, result[2].slot, result[3].slot};
+    EXPECT_EQ(slots.size(), 3u);
   }
 }
 
@@ -799,6 +804,57 @@ TEST(CommRange, PeersBeyondRangeAreNotHeard) {
   all.step();
   EXPECT_EQ(count_in(all.out[3].allocation), 3u);
   EXPECT_EQ(all.out[3].peers_out_of_range, 0);
+}
+
+// uav.comm_loss: a lost link drops the peer from the receiver's allocation
+// for that tick only, and the same seed loses the same messages.
+TEST(CommLoss, LostMessagesAreNotHeardAndRepeat) {
+  Params p = params(3, 1);
+  p.uav.comm_loss = 0.5;
+  const std::vector<Vec2> starts{Vec2(40, 100), Vec2(60, 100), Vec2(80, 100)};
+  MiniSwarm a(p, starts, {{101, Vec2(100, 150)}});
+  MiniSwarm b(p, starts, {{101, Vec2(100, 150)}});
+  size_t partial = 0;
+  for (int k = 0; k < 20; ++k) {
+    a.step();
+    b.step();
+    if (k < 1) continue;
+    for (int id : a.ids) {
+      EXPECT_EQ(a.out[id].claim.allocation_digest, b.out[id].claim.allocation_digest) << id << " " << k;
+      if (a.out[id].allocation.assignments.size() < 3u) ++partial;
+    }
+  }
+  EXPECT_GT(partial, 0u);  // at 0.5 some links must fail in 19 ticks
+}
+
+// Relay: a chain 1-2-3-4, each 45 m from its neighbours (comm_range 50), a
+// target only 4 senses. Within a few ticks (one hop per tick) every UAV
+// allocates over all four and knows the target, and the claims hold four
+// distinct slots.
+TEST(Relay, AChainAgreesOnTheAllocation) {
+  Params p = params(4, 1);
+  p.uav.comm_range = 50.0;
+  MiniSwarm s(p, {Vec2(30, 100), Vec2(75, 100), Vec2(120, 100), Vec2(165, 100)}, {{101, Vec2(180, 130)}});
+  s.sensing_range = 40.0;
+  for (int k = 0; k < 6; ++k) s.step();
+  for (int id : s.ids) {
+    EXPECT_EQ(s.out[id].allocation.assignments.size(), 4u) << id;
+    EXPECT_EQ(s.cores.at(id).picture().tracks().size(), 1u) << id;
+  }
+  std::set<int> slots;
+  for (int id : s.ids) {
+    EXPECT_EQ(s.out[id].claim.target_id, 101) << id;
+    slots.insert(s.out[id].claim.slot);
+  }
+  EXPECT_EQ(slots.size(), 4u);
+  EXPECT_EQ(s.out[4].perception.relayed_uavs.size(), 3u);  // 1, 2, 3 (itself never)
+  // Unlimited radio: the relay lists stay empty.
+  p.uav.comm_range = 0.0;
+  MiniSwarm all(p, {Vec2(30, 100), Vec2(75, 100)}, {{101, Vec2(180, 130)}});
+  all.step();
+  all.step();
+  EXPECT_TRUE(all.out[1].perception.relayed_uavs.empty());
+  EXPECT_TRUE(all.out[1].perception.relayed_tracks.empty());
 }
 
 // Nine auction bidders on the lockstep bus, three still targets: the
@@ -836,8 +892,8 @@ TEST(DecisionAuction, NineBiddersSettleNearTheOptimum) {
   const AgentCore& any = s.cores.at(1);
   std::vector<allocator::PursuerState> ps;
   for (int id : s.ids) ps.push_back(allocator::PursuerState{id, s.pos[id], s.out[id].claim.target_id});
-  const auto problem = allocator::build_slot_problem(ps, any.picture().tracks(), s.tick, p.time.dt,
-                                                     p.allocation, p.arena);
+  const auto problem =
+      allocator::build_slot_problem(ps, any.picture().tracks(), s.tick, p.time.dt, p.allocation, p.arena);
   double auction = 0;
   for (int id : s.ids) {
     const Claim& c = s.out[id].claim;
@@ -907,8 +963,8 @@ TEST(DecisionLoss, SurvivorsReallocateWithinTwoPeriods) {
       const Claim& c = s.out[id].claim;
       digests.insert(c.allocation_digest);
       all_placed = all_placed && c.target_id >= 0 && slots.insert({c.cluster, c.slot}).second;
-      without_lost = without_lost && s.out[id].allocation.find(lost) == nullptr &&
-                     s.out[id].allocation.assignments.size() == 8;
+      without_lost =
+          without_lost && s.out[id].allocation.find(lost) == nullptr && s.out[id].allocation.assignments.size() == 8;
     }
     if (digests.size() == 1 && without_lost && all_placed) agreed = k;
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "experiment.hpp"
+#include "roundup_test/files.hpp"
 
 namespace roundup::launch {
 namespace {
@@ -60,7 +61,7 @@ TEST(ExperimentTable, OneRowPerCellWithRateIntervalAndTimes) {
   EXPECT_NE(t.find("| a | greedy | 1 | 0.0 % | 0.0–79.3 % | – | 0 |"), std::string::npos) << t;
   EXPECT_NE(t.find("| b | hungarian | 1 | 100.0 % |"), std::string::npos) << t;
   EXPECT_LT(t.find("| a | greedy"), t.find("| b | hungarian"));
-  EXPECT_NE(t.find("1.00 %"), std::string::npos);  // the oracle gap column
+  EXPECT_NE(t.find("1.00 %"), std::string::npos);   // the oracle gap column
   EXPECT_EQ(t.find("variant"), std::string::npos);  // only the default variant: no column
 }
 
@@ -111,11 +112,7 @@ TEST(ExperimentChart, OneBarPerCellAndMethodWithItsInterval) {
                                  row("a", "greedy", false, 0, 0), row("b", "hungarian", true, 12, 0),
                                  row("b", "greedy", true, 12, 0)};
   const std::string svg = success_chart_svg(rows, "t");
-  const auto count = [&](const std::string& what) {
-    long n = 0;
-    for (auto p = svg.find(what); p != std::string::npos; p = svg.find(what, p + 1)) ++n;
-    return n;
-  };
+  const auto count = [&](const std::string& what) { return test::count_of(svg, what); };
   EXPECT_EQ(count("class=\"bar\""), 4);
   EXPECT_EQ(count("class=\"ci\""), 4);
   EXPECT_NE(svg.find("<title>a, hungarian: 1/2</title>"), std::string::npos) << svg;
@@ -136,8 +133,7 @@ TEST(ExperimentTable, CsvRowsQuoteTheFailure) {
 
 TEST(Experiment, TinyMatrixIsTheSameOnOneAndTwoThreads) {
   ExperimentSpec spec;
-  spec.scenarios = {std::string(ROUNDUP_SCENARIO_DIR) + "/smoke.yaml",
-                    std::string(ROUNDUP_SCENARIO_DIR) + "/formation-free.yaml"};
+  spec.scenarios = {test::scenario_file("smoke.yaml"), test::scenario_file("formation-free.yaml")};
   spec.methods = {"hungarian", "greedy"};
   spec.variants = {Variant{}, Variant{"slow-targets", {"target.v_max=5"}}};
   spec.seeds = 3;
@@ -169,7 +165,7 @@ TEST(Experiment, TinyMatrixIsTheSameOnOneAndTwoThreads) {
 
 TEST(Experiment, ABadOverrideFailsBeforeAnyRun) {
   ExperimentSpec spec;
-  spec.scenarios = {std::string(ROUNDUP_SCENARIO_DIR) + "/smoke.yaml"};
+  spec.scenarios = {test::scenario_file("smoke.yaml")};
   spec.variants = {Variant{"bad", {"uav.v_mx=3"}}};
   spec.seeds = 2;
   int calls = 0;

@@ -7,54 +7,25 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "roundup/common/scenario.hpp"
+#include "roundup_test/files.hpp"
 #include "sim_runner.hpp"
-
-#ifndef ROUNDUP_SCENARIO_DIR
-#error "ROUNDUP_SCENARIO_DIR must be defined (tests/component/component.cmake)"
-#endif
 
 namespace roundup::launch {
 namespace {
 
 namespace fs = std::filesystem;
+using test::count_of;
+using test::slurp;
+using test::TempDir;
 
-std::string scenario(const std::string& name) { return std::string(ROUNDUP_SCENARIO_DIR) + "/" + name; }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-// A fresh folder of this test under the system temp dir, removed at the end.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("roundup-component-" + std::string(info->name()) + "-" + tag + "-" + std::to_string(getpid()));
-    fs::remove_all(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!::testing::Test::HasFailure()) fs::remove_all(path_, ec);  // kept for a look when a test failed
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+std::string scenario(const std::string& name) { return test::scenario_file(name); }
 
 nlohmann::json without_wall_clock(nlohmann::json j) {
   j.erase("wall_time_s");
@@ -80,8 +51,8 @@ TEST(SimRunner, SmokeSucceedsAndWritesTheOutputs) {
   EXPECT_DOUBLE_EQ(j.at("claim_agreement").at("rate").get<double>(), 1.0) << j.at("claim_agreement").dump();
   ASSERT_TRUE(j.at("capture_time").contains("101")) << j.at("capture_time").dump();
 
-  for (const char* f : {"summary.json", "trajectories.csv", "obstacles.csv", "events.ndjson", "trajectories.svg",
-                        "snapshots.svg"}) {
+  for (const char* f :
+       {"summary.json", "trajectories.csv", "obstacles.csv", "events.ndjson", "trajectories.svg", "snapshots.svg"}) {
     const fs::path fp = out.path() / f;
     ASSERT_TRUE(fs::exists(fp)) << fp << " missing";
     EXPECT_GT(fs::file_size(fp), 0u) << fp << " is empty";
@@ -112,27 +83,22 @@ TEST(SimRunner, FiguresHaveEveryUavObstacleAndCapture) {
   TempDir out("fig");
   const SimResult r = run_in_process(p, out.path().string());
   ASSERT_TRUE(r.success) << r.summary_json;
-  const auto count = [](const std::string& text, const std::string& what) {
-    long n = 0;
-    for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
-    return n;
-  };
   const int uavs = p.uav.count, targets = p.target.count;
   const int obstacles = p.obstacles.static_count + p.obstacles.dynamic_count;
   const std::string traj = slurp(out.path() / "trajectories.svg");
-  const long panels = count(traj, "<g class=\"panel\">");
+  const long panels = count_of(traj, "<g class=\"panel\">");
   EXPECT_EQ(panels, 2);
-  EXPECT_EQ(count(traj, "class=\"path mission\""), panels * uavs);
-  EXPECT_EQ(count(traj, "class=\"path target\""), panels * targets);
-  EXPECT_EQ(count(traj, "class=\"final mission\""), panels * uavs);
-  EXPECT_EQ(count(traj, "class=\"obstacle "), panels * obstacles);
-  EXPECT_EQ(count(traj, "class=\"capture\""), panels * targets);  // all captured (hold)
+  EXPECT_EQ(count_of(traj, "class=\"path mission\""), panels * uavs);
+  EXPECT_EQ(count_of(traj, "class=\"path target\""), panels * targets);
+  EXPECT_EQ(count_of(traj, "class=\"final mission\""), panels * uavs);
+  EXPECT_EQ(count_of(traj, "class=\"obstacle "), panels * obstacles);
+  EXPECT_EQ(count_of(traj, "class=\"capture\""), panels * targets);  // all captured (hold)
 
   const std::string snaps = slurp(out.path() / "snapshots.svg");
-  EXPECT_EQ(count(snaps, "<g class=\"panel\">"), 5);
-  EXPECT_EQ(count(snaps, "class=\"final mission\""), 5 * uavs);
-  EXPECT_EQ(count(snaps, "class=\"final target\""), 5 * targets);
-  EXPECT_EQ(count(snaps, "class=\"obstacle "), 5 * obstacles);
+  EXPECT_EQ(count_of(snaps, "<g class=\"panel\">"), 5);
+  EXPECT_EQ(count_of(snaps, "class=\"final mission\""), 5 * uavs);
+  EXPECT_EQ(count_of(snaps, "class=\"final target\""), 5 * targets);
+  EXPECT_EQ(count_of(snaps, "class=\"obstacle "), 5 * obstacles);
   // A capture star appears only once the capture happened: none in the first
   // fifth of the run, all of them in the last panel.
   const auto j = nlohmann::json::parse(r.summary_json);
@@ -140,9 +106,9 @@ TEST(SimRunner, FiguresHaveEveryUavObstacleAndCapture) {
   for (const auto& [id, t] : j.at("capture_time").items()) first = std::min(first, t.get<double>());
   EXPECT_GT(first, j.at("sim_time").get<double>() / 5) << "the test assumes no capture in the first panel";
   const auto last_panel = snaps.rfind("<g class=\"panel\">");
-  EXPECT_EQ(count(snaps.substr(last_panel), "class=\"capture\""), targets);
-  EXPECT_EQ(count(snaps.substr(0, snaps.find("<g class=\"panel\">", snaps.find("<g class=\"panel\">") + 1)),
-                  "class=\"capture\""),
+  EXPECT_EQ(count_of(snaps.substr(last_panel), "class=\"capture\""), targets);
+  EXPECT_EQ(count_of(snaps.substr(0, snaps.find("<g class=\"panel\">", snaps.find("<g class=\"panel\">") + 1)),
+                     "class=\"capture\""),
             0);
   const double end = j.at("sim_time").get<double>();
   char first_label[32];

@@ -2,7 +2,7 @@
 # A project of its own, built with clang (tests/fuzz/run.sh), so that the
 # main gcc build is unaffected:
 #   cmake -S tests/fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-14
-# The targets compile the pure sources they test (common/src) directly.
+# The targets compile the pure sources they test (common/core/src) directly.
 cmake_minimum_required(VERSION 3.16)
 project(roundup_fuzz CXX)
 set(CMAKE_CXX_STANDARD 17)
@@ -17,9 +17,10 @@ find_package(yaml-cpp REQUIRED)
 set(ROOT ${CMAKE_CURRENT_LIST_DIR}/../..)
 set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-add_library(fuzz_common STATIC ${ROOT}/common/src/params.cpp ${ROOT}/common/src/scenario.cpp
-  ${ROOT}/common/src/validate.cpp)
-target_include_directories(fuzz_common PUBLIC ${ROOT}/common/include)
+add_library(fuzz_common STATIC ${ROOT}/common/core/src/params.cpp ${ROOT}/common/core/src/scenario.cpp ${ROOT}/common/core/src/scenario_fields.cpp
+  ${ROOT}/common/core/src/validate.cpp)
+# The builders the unit tests share (tests/support/roundup_test/samples.hpp, no gtest).
+target_include_directories(fuzz_common PUBLIC ${ROOT}/common/core/include ${ROOT}/tests/support)
 target_link_libraries(fuzz_common PUBLIC Eigen3::Eigen yaml-cpp)
 # Instrumented for coverage (no main: the fuzzer's).
 target_compile_options(fuzz_common PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)

@@ -1,4 +1,4 @@
-// Fuzz target: the scenario parser (common/src/scenario.cpp). Any input
+// Fuzz target: the scenario parser (common/core/src/scenario.cpp). Any input
 // must either parse or throw ScenarioError with a message (never crash,
 // hang or throw anything else); what parses must round-trip through
 // to_yaml and parse again to the same YAML.

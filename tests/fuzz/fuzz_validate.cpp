@@ -15,6 +15,7 @@
 #include <cstring>
 
 #include "roundup/common/validate.hpp"
+#include "roundup_test/samples.hpp"
 
 namespace {
 
@@ -28,9 +29,12 @@ double any_double(FuzzedDataProvider& in) {
       std::memcpy(&d, &bits, sizeof d);
       return d;
     }
-    case 1: return in.ConsumeFloatingPointInRange<double>(-400.0, 600.0);
-    case 2: return in.PickValueInArray<double>({std::nan(""), HUGE_VAL, -HUGE_VAL, 0.0, -0.0, 1e308, -1e308, 5e-324});
-    default: return in.ConsumeFloatingPoint<double>();
+    case 1:
+      return in.ConsumeFloatingPointInRange<double>(-400.0, 600.0);
+    case 2:
+      return in.PickValueInArray<double>({std::nan(""), HUGE_VAL, -HUGE_VAL, 0.0, -0.0, 1e308, -1e308, 5e-324});
+    default:
+      return in.ConsumeFloatingPoint<double>();
   }
 }
 
@@ -66,24 +70,18 @@ bool is(const Edge& e, int id, Role want) {
   Role r;
   return e.role_of(id, r) && r == want;
 }
-bool in_window(int64_t t, const Edge& e) { return t >= 0 && (e.tick < 0 || (t >= e.tick - e.behind && t <= e.tick + e.ahead)); }
-
-Edge make_edge(FuzzedDataProvider& in) {
-  Params p;  // the default run: 9 vs 3, 15 obstacles
-  std::vector<RosterEntry> roster;
-  for (int i = 0; i < p.uav.count; ++i) roster.push_back({mission_id(i), Role::Mission});
-  for (int j = 0; j < p.target.count; ++j) roster.push_back({target_id(j), Role::Target});
-  Edge e = Edge::from(p, roster);
-  e.tick = in.ConsumeIntegralInRange<int64_t>(-1, 120);
-  return e;
+bool in_window(int64_t t, const Edge& e) {
+  return t >= 0 && (e.tick < 0 || (t >= e.tick - e.behind && t <= e.tick + e.ahead));
 }
 
-}  // namespace
+Edge make_edge(FuzzedDataProvider& in) {
+  // The default run: 9 vs 3, 15 obstacles.
+  return roundup::test::default_edge(in.ConsumeIntegralInRange<int64_t>(-1, 120));
+}
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  FuzzedDataProvider in(data, size);
-  const Edge e = make_edge(in);
 #if defined(FUZZ_command)
+/// One command sample from the input; what the validator accepts holds.
+void fuzz_one(FuzzedDataProvider& in, const Edge& e) {
   Command c{any_id(in), any_tick(in), any_double(in), any_double(in)};
   if (validate(c, e) == Reject::Ok) {
     Role r;
@@ -91,7 +89,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     require(std::isfinite(c.v) && std::isfinite(c.omega), "finite command");
     require(c.tick == kHelloTick || c.tick == kStillHereTick || in_window(c.tick, e), "command tick in the window");
   }
+}
 #elif defined(FUZZ_claim)
+/// One claim sample from the input; what the validator accepts holds.
+void fuzz_one(FuzzedDataProvider& in, const Edge& e) {
   Claim c;
   c.uav_id = any_id(in);
   c.tick = any_tick(in);
@@ -117,7 +118,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     require(c.escape_mode <= 2 && c.slot >= -1, "claim fields in range");
     require(in_window(c.tick, e), "claim tick in the window");
   }
+}
 #elif defined(FUZZ_perception)
+/// One perception sample from the input; what the validator accepts holds.
+void fuzz_one(FuzzedDataProvider& in, const Edge& e) {
   Perception p;
   p.uav_id = any_id(in);
   p.tick = any_tick(in);
@@ -144,7 +148,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     require(p.claim.cluster == -1 || is(e, p.claim.cluster, Role::Target), "cluster key is a target");
     require(in_window(p.tick, e), "perception tick in the window");
   }
+}
 #elif defined(FUZZ_sensor)
+/// One sensor sample from the input; what the validator accepts holds.
+void fuzz_one(FuzzedDataProvider& in, const Edge& e) {
   SensorFrame f;
   const int own = in.PickValueInArray({1, 5, 9, 101, 103});
   f.uav_id = in.ConsumeBool() ? own : any_id(in);
@@ -154,15 +161,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   f.speed = any_double(in);
   const int nt = in.ConsumeIntegralInRange<int>(0, 20), nu = in.ConsumeIntegralInRange<int>(0, 20),
             no = in.ConsumeIntegralInRange<int>(0, 40);
-  for (int j = 0; j < nt && in.remaining_bytes() > 0; ++j) f.targets.push_back(Detection{any_id(in), any_vec(in), any_vec(in)});
-  for (int j = 0; j < nu && in.remaining_bytes() > 0; ++j) f.uavs.push_back(Detection{any_id(in), any_vec(in), any_vec(in)});
+  for (int j = 0; j < nt && in.remaining_bytes() > 0; ++j)
+    f.targets.push_back(Detection{any_id(in), any_vec(in), any_vec(in)});
+  for (int j = 0; j < nu && in.remaining_bytes() > 0; ++j)
+    f.uavs.push_back(Detection{any_id(in), any_vec(in), any_vec(in)});
   for (int j = 0; j < no && in.remaining_bytes() > 0; ++j)
     f.obstacles.push_back(ObstacleDetection{any_id(in), any_vec(in), any_vec(in), any_double(in), in.ConsumeBool()});
   if (validate(f, own, e) == Reject::Ok) {
     require(f.uav_id == own, "the receiver's own frame");
     require(fin(f.position) && std::isfinite(f.heading) && std::isfinite(f.speed), "finite own pose");
     require(f.targets.size() <= 3 && f.uavs.size() <= 9 && f.obstacles.size() <= 15, "bounded detections");
-    for (const auto& d : f.targets) require(is(e, d.uav_id, Role::Target) && fin(d.position) && fin(d.velocity), "target detection");
+    for (const auto& d : f.targets)
+      require(is(e, d.uav_id, Role::Target) && fin(d.position) && fin(d.velocity), "target detection");
     for (const auto& d : f.uavs)
       require(is(e, d.uav_id, Role::Mission) && d.uav_id != own && fin(d.position) && fin(d.velocity), "uav detection");
     for (const auto& o : f.obstacles)
@@ -170,7 +180,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
               "obstacle detection");
     require(in_window(f.tick, e), "frame tick in the window");
   }
+}
 #elif defined(FUZZ_bid)
+/// One bid sample from the input; what the validator accepts holds.
+void fuzz_one(FuzzedDataProvider& in, const Edge& e) {
   Bid b;
   b.uav_id = any_id(in);
   b.tick = any_tick(in);
@@ -192,7 +205,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
               "slot price");
     require(in_window(b.tick, e), "bid tick in the window");
   }
+}
 #elif defined(FUZZ_clock)
+/// One clock sample from the input; what the validator accepts holds.
+void fuzz_one(FuzzedDataProvider& in, const Edge& e) {
   const int64_t tick = any_tick(in);
   std::vector<int> live;
   const int n = in.ConsumeIntegralInRange<int>(0, 300);
@@ -207,8 +223,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       require(i == 0 || live[i - 1] < live[i], "live ids ascending");
     }
   }
+}
 #else
 #error "define one of FUZZ_command, FUZZ_claim, FUZZ_perception, FUZZ_sensor, FUZZ_bid, FUZZ_clock"
 #endif
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  FuzzedDataProvider in(data, size);
+  const Edge e = make_edge(in);
+  fuzz_one(in, e);
   return 0;
 }

@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
     dds_delete(participant);
     return 1;
   }
-  /* roundup/state is best effort, volatile, keep-last 1 per UAV (DESIGN.md). */
+  /* roundup/state is best effort, volatile, keep-last 1 per UAV (docs/design.md "Topics and QoS"). */
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 8);
@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
       const int target = s->role == 1 && s->uav_id >= 101;
       const int ok = (mission || target) && s->tick >= 0 && s->tick >= last_tick[s->uav_id] &&
                      isfinite(s->position.x) && isfinite(s->position.y) && fabs(s->position.x) < 1e4 &&
-                     fabs(s->position.y) < 1e4 && isfinite(s->heading) && fabs(s->heading) <= 3.1416 &&
-                     s->speed >= 0 && s->speed < 1e3 && s->assigned_target >= -1;
+                     fabs(s->position.y) < 1e4 && isfinite(s->heading) && fabs(s->heading) <= 3.1416 && s->speed >= 0 &&
+                     s->speed < 1e3 && s->assigned_target >= -1;
       if (!ok) {
         ++invalid;
         fprintf(stderr, "cyclone: invalid sample: uav %u tick %lld role %u pos (%g, %g) heading %g speed %g\n",
@@ -94,8 +94,8 @@ int main(int argc, char** argv) {
       }
       last_tick[s->uav_id] = s->tick;
       ++valid;
-      printf("%u %lld %u %.6f %.6f %.6f %d %d\n", s->uav_id, (long long)s->tick, s->role, s->position.x,
-             s->position.y, s->heading, s->alive ? 1 : 0, s->assigned_target);
+      printf("%u %lld %u %.6f %.6f %.6f %d %d\n", s->uav_id, (long long)s->tick, s->role, s->position.x, s->position.y,
+             s->heading, s->alive ? 1 : 0, s->assigned_target);
     }
   }
   dds_subscription_matched_status_t m;

@@ -1,4 +1,4 @@
-# The fix for Fast DDS 2.9.1's lease-check race (common/src/fastdds_fixes.cpp):
+# The fix for Fast DDS 2.9.1's lease-check race (common/dds/src/fastdds_fixes.cpp):
 # in-process participants on a domain of the test's own (label `system`;
 # ctest runs them one at a time, deploy/test.sh).
 roundup_gtest(test_fastdds_fixes system SOURCES system/test_fastdds_fixes.cpp LIBS roundup_dds)
@@ -13,5 +13,5 @@ foreach(exe ${ROUNDUP_DDS_EXECUTABLES})
   list(APPEND ROUNDUP_DDS_EXE_FILES $<TARGET_FILE:${exe}>)
 endforeach()
 add_test(NAME system.fastdds_fix_in_every_dds_binary
-  COMMAND sh -c "for b in \"$@\"; do nm -D --defined-only \"$b\" | grep -q _ZN8eprosima8fastrtps4rtps3PDP35check_remote_participant_livelinessEPNS1_20ParticipantProxyDataE || { echo \"$b does not carry the lease-check fix (common/src/fastdds_fixes.cpp)\"; exit 1; }; echo \"$b: fix in place\"; done" sh ${ROUNDUP_DDS_EXE_FILES})
+  COMMAND sh -c "for b in \"$@\"; do nm -D --defined-only \"$b\" | grep -q _ZN8eprosima8fastrtps4rtps3PDP35check_remote_participant_livelinessEPNS1_20ParticipantProxyDataE || { echo \"$b does not carry the lease-check fix (common/dds/src/fastdds_fixes.cpp)\"; exit 1; }; echo \"$b: fix in place\"; done" sh ${ROUNDUP_DDS_EXE_FILES})
 set_tests_properties(system.fastdds_fix_in_every_dds_binary PROPERTIES LABELS system TIMEOUT 60)

@@ -1,54 +1,39 @@
 #!/usr/bin/env python3
 """Failure-injection tests of roundup: roundup-launch kills, terminates and restarts mission agents, targets
 and the world at a simulated time (--kill/--term/--restart ROLE:ID@T, --chaos N), and each case checks the
-outcome, the detection bound (docs/design-notes.md "Failures and recovery"), the fault report in summary.json
+outcome, the detection bound (docs/design.md "Start-up, loss and rejoin"), the fault report in summary.json
 and events.ndjson, that every process is gone and that no shared-memory file of the run's domain is left.
 
 Usage (CTest passes the paths, see faults.cmake):
   fault_test.py CASE --index N --launch PATH --sim PATH --scenarios DIR --out DIR
 
-The run helpers (domains, cleanup checks) are launch_test.py's. Standard library only.
+The run helpers (domains, processes, cleanup checks) are harness.py's. Standard library only.
 """
 
-import argparse
-import fcntl
-import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import launch_test as lt  # noqa: E402
-from launch_test import Failure, Launch, log, pick_domains, scenario  # noqa: E402
+import harness as h
 
-# The bounds we state (README "Failures and recovery", docs/design-notes.md): a killed process is seen
-# lost within the participant lease (1.5 s) plus Fast DDS's lease check, under DETECT_WALL_S of wall
-# time; in lockstep the world waits, so that is at most 2 ticks of simulated time; in realtime it is
-# DETECT_WALL_S x time_scale. The survivors allocate without it from the next tick: the claims agree
-# again within REAGREE_TICKS.
+# The bounds we state (docs/design.md "Start-up, loss and rejoin"): a killed process is seen lost within
+# the participant lease (1.5 s) plus Fast DDS's lease check, under DETECT_WALL_S of wall time; in lockstep
+# the world waits, so that is at most 2 ticks of simulated time; in realtime it is DETECT_WALL_S x
+# time_scale. The survivors allocate without it from the next tick: the claims agree again within
+# REAGREE_TICKS.
 DETECT_WALL_S = 2.5
 LOCKSTEP_DETECT_SIM_S = 0.2
 REAGREE_TICKS = 2
 WORLD_LOST_EXIT_S = 3.0  # the agents' and targets' default --world-lost-exit
 LEASE_S = 1.5
 UDP = ["--transport", "udp"]
-# A 12 vs 3 dispersed-free run of seed 1 rounds up at 9.9 s since the committed turn and the 6 m/s turns
-# (2026-12-17): faults at 10 s came after its end. The cases that need the mission to succeed inject
-# theirs at 3-8 s; the others (success or failure both fine) also make the captures hold 8 s instead of
-# 2, so that a faster law cannot end the run before the fault is detected and handled.
+# A 12 vs 3 dispersed-free run of seed 1 rounds up at about 10 s, so faults at 10 s may come after its
+# end. The cases that need the mission to succeed inject theirs at 3-8 s; the others (success or failure
+# both fine) also make the captures hold 8 s instead of 2, so that a faster law cannot end the run before
+# the fault is detected and handled.
 LONG_HOLD = ["--set", "time.t_hold=8"]
-
-
-def events(run):
-    path = os.path.join(run.out, "events.ndjson")
-    try:
-        with open(path) as f:
-            return [json.loads(line) for line in f if line.strip()]
-    except (OSError, ValueError) as e:
-        run.fail(f"expected a readable {path}: {e}")
 
 
 def fault(run, s, kind, uid):
@@ -60,7 +45,7 @@ def fault(run, s, kind, uid):
 
 def agent_logs(run):
     d = os.path.join(run.out, "logs")
-    return {n: lt.read(os.path.join(d, n)) for n in sorted(os.listdir(d)) if n.startswith("agent-")}
+    return {n: h.read(os.path.join(d, n)) for n in sorted(os.listdir(d)) if n.startswith("agent-")}
 
 
 def check_lost(run, s, uid, role="agent", kind="kill", realtime_scale=None):
@@ -81,7 +66,7 @@ def check_lost(run, s, uid, role="agent", kind="kill", realtime_scale=None):
     if rt is None or rt > REAGREE_TICKS:
         run.fail(f"expected the survivors' claims to agree again within {REAGREE_TICKS} ticks of the loss of "
                  f"uav {uid}, got {rt} (fault record {f})")
-    ev = events(run)
+    ev = run.events()
     if not any(e["kind"] == "fault_injected" and e["uav_id"] == uid for e in ev):
         run.fail(f"expected a fault_injected event for uav {uid} in events.ndjson")
     if not any(e["kind"] == "uav_lost" and e["uav_id"] == uid for e in ev):
@@ -105,34 +90,14 @@ def check_lost(run, s, uid, role="agent", kind="kill", realtime_scale=None):
     return f
 
 
-SEGMENT_RE = re.compile(r"^fastrtps_[0-9a-f]+$")
-
-
-def stale_segments():
-    """Fast DDS shared-memory segments (fastrtps_<hex>) whose lock no live process holds: left by a
-    killed process. Segments are not named after a domain, so a run is checked for new stale ones."""
-    stale = set()
-    for name in os.listdir("/dev/shm"):
-        if not SEGMENT_RE.match(name):
-            continue
-        try:
-            with open(os.path.join("/dev/shm", name + "_el"), "rb") as lock:
-                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                fcntl.flock(lock, fcntl.LOCK_UN)
-        except BlockingIOError:
-            continue  # held: a live process's
-        except OSError:
-            pass
-        stale.add(name)
-    return stale
-
-
 def run_case(name, scen, d, extra, expect_rc=(0,), timeout=90):
-    before = stale_segments()
-    run = Launch(name, scenario(scen), d, extra, timeout=timeout).start()
+    """A roundup-launch run of `scen` with faults: it left no process, no port file and no new stale
+    shared-memory segment (those of the processes it killed), and exited with one of `expect_rc`."""
+    before = h.stale_segments()
+    run = h.Launch(name, h.scenario(scen), d, extra, timeout=timeout).start()
     run.wait()
     run.check_cleanup()
-    left = stale_segments() - before
+    left = h.stale_segments() - before
     if left:
         run.fail(f"expected the launcher to remove the shared-memory segments of its killed processes; "
                  f"new stale ones in /dev/shm: {sorted(left)}")
@@ -147,32 +112,40 @@ def kills(ids, t=10):
     return out
 
 
+def check_claims_again(run, uid, tick):
+    """Ground truth from trajectories.csv: after `tick`, the world records a target for `uid` (from its
+    claims)."""
+    assigned = {int(row[8]) for row in run.read_csv() if row[2] == str(uid) and int(row[0]) > tick}
+    if not assigned or assigned == {-1}:
+        run.fail(f"expected uav {uid} to claim a target after tick {tick}, got {assigned}")
+
+
 def check_slow_taken_back(run, s, faulted):
     """UAVs declared lost besides `faulted` (a survivor that missed a short tick deadline on a loaded
     machine) must all have been taken back (dds::StillHere). Returns them."""
     slow = sorted(set(s.get("uavs_lost", [])) - set(faulted))
-    back = {e["uav_id"] for e in events(run) if e["kind"] == "uav_rejoined" and "still here" in e.get("reason", "")}
+    back = {e["uav_id"] for e in run.events() if e["kind"] == "uav_rejoined" and "still here" in e.get("reason", "")}
     if set(slow) - back:
         run.fail(f"expected every other UAV declared lost (slow: {slow}) to have been taken back, rejoined: "
                  f"{sorted(back)}")
     if slow:
-        log(f"[{run.name}] UAVs declared lost and taken back (they were only slow): {slow}")
+        h.log(f"[{run.name}] UAVs declared lost and taken back (they were only slow): {slow}")
     return slow
 
 
 def case_kill_spare():
     """12 vs 3 (spare pursuers): 1, 2 and 3 mission agents killed at T = 10 s; the mission still succeeds.
     The third run has a short tick deadline, so that the lockstep deadline (not the lease) removes them.
-    A survivor may be declared lost too when it was slow (a loaded machine: CI once saw two of them miss
-    a 0.4 s deadline); it must then have been taken back (dds::StillHere), and the mission still succeeds."""
-    (d,) = pick_domains(ARGS.index)
+    A survivor may be declared lost too when it was slow (a loaded machine can make one miss a 0.4 s
+    deadline); it must then have been taken back (dds::StillHere), and the mission still succeeds."""
+    d = h.domain()
     # Simultaneous kills run over UDP: on shared memory, Fast DDS 2.9.1 can stall every process's DDS
-    # traffic for 1.5-3 s after a kill -9 (docs/design-notes.md "Failures and recovery"), which the
+    # traffic for 1.5-3 s after a kill -9 (docs/design.md "Start-up, loss and rejoin"), which the
     # world rides out but which breaks the detection bound.
     short = ["--set", "runtime.tick_deadline=0.4", "--set", "runtime.peer_wait=0.2"]
     for ids, extra in (([3], []), ([3, 7], UDP), ([3, 7, 11], [*short, *UDP])):
-        # Seed 2: with main's controller of 2026-12-14, seed 1 with one agent lost at 10 s times out
-        # (1 of 3 targets; recovery itself is fine), seed 2 succeeds with 1, 2 and 3 lost.
+        # Seed 2: seed 1 with one agent lost at 10 s can time out on a target (recovery itself is
+        # fine), seed 2 succeeds with 1, 2 and 3 lost.
         run = run_case(f"kill-spare-{len(ids)}", "dispersed-free.yaml", d,
                        ["--seed", "2", "--set", "uav.count=12", *kills(ids), *extra])
         s = run.summary()
@@ -184,7 +157,7 @@ def case_kill_spare():
         slow = check_slow_taken_back(run, s, ids)
         if s.get("fault_summary", {}).get("uavs_lost") != len(ids) + len(slow):
             run.fail(f"expected fault_summary uavs_lost {len(ids) + len(slow)}, got {s.get('fault_summary')}")
-        log(f"[{run.name}] lost {ids}: detection {[fault(run, s, 'kill', i)['detection_wall_s'] for i in ids]} s "
+        h.log(f"[{run.name}] lost {ids}: detection {[fault(run, s, 'kill', i)['detection_wall_s'] for i in ids]} s "
             f"wall, re-agreed after {[fault(run, s, 'kill', i)['realloc_ticks'] for i in ids]} ticks")
 
 
@@ -196,7 +169,7 @@ def check_stalls_taken_back(run, lost, rejoined, needles, realtime_scale=None):
     them, and any other process a loaded machine made miss the deadline. Returns that count."""
     s = run.summary()
     run.check_mission_ok(s)
-    ev = events(run)
+    ev = run.events()
     reason, named = lost
     for uid, role, logname in ((4, "agent", "agent-4.log"), (102, "target", "target-102.log")):
         f = check_lost(run, s, uid, role=role, kind="stop", realtime_scale=realtime_scale)
@@ -208,18 +181,15 @@ def check_stalls_taken_back(run, lost, rejoined, needles, realtime_scale=None):
         rj = [e for e in ev if e["kind"] == "uav_rejoined" and e["uav_id"] == uid]
         if len(rj) != 1 or rejoined not in rj[0].get("reason", ""):
             run.fail(f"expected one uav_rejoined event of uav {uid} saying '{rejoined}', got {rj}")
-        text = lt.read(os.path.join(run.out, "logs", logname))
+        text = run.log_text(logname)
         for needle in needles[role]:
             if needle not in text:
                 run.fail(f"expected {logname} to say '{needle}'")
-        log(f"[{run.name}] uav {uid}: stopped at tick {f['injected_tick']}, lost at {f['lost_tick']}, continued "
+        h.log(f"[{run.name}] uav {uid}: stopped at tick {f['injected_tick']}, lost at {f['lost_tick']}, continued "
             f"at {c['injected_tick']}, rejoined at {c['rejoined_tick']} ({c.get('rejoin_wall_s')} s wall), "
             f"claims agreed at {c['allocated_tick']}")
     # Ground truth: once taken back, uav 4 claims a target again.
-    r = fault(run, s, "cont", 4)
-    assigned = {int(row[8]) for row in run.read_csv() if row[2] == "4" and int(row[0]) > r["allocated_tick"]}
-    if not assigned or assigned == {-1}:
-        run.fail(f"expected uav 4 to claim a target after tick {r['allocated_tick']}, got {assigned}")
+    check_claims_again(run, 4, fault(run, s, "cont", 4)["allocated_tick"])
     # On a loaded machine another process may miss the short deadline too.
     n = 2 + len(check_slow_taken_back(run, s, [4, 102]))
     fs = s.get("fault_summary", {})
@@ -234,10 +204,10 @@ def case_stall():
     declares each lost; once it runs again it sees the clock leave it out, says it is still here, and is
     taken back: live again, allocated, and the mission succeeds. (A stall longer than the lease:
     case_stall_long.)"""
-    (d,) = pick_domains(ARGS.index)
-    # Over UDP, as kill_spare's simultaneous kills: on shared memory, one CI dry run in four (2026-12-17)
-    # had every UAV silent for 0.9 s at target 102's SIGSTOP (docs/design-notes.md "Stalled, then
-    # running again"), so that the world declared all of them lost.
+    d = h.domain()
+    # Over UDP, as kill_spare's simultaneous kills: on shared memory, a SIGSTOP of target 102 can leave
+    # every UAV silent for most of a second (docs/design.md "Start-up, loss and rejoin"), so that the
+    # world declares all of them lost.
     run = run_case("stall", "dispersed-free.yaml", d,
                    ["--seed", "2", "--set", "uav.count=12", "--set", "runtime.tick_deadline=0.3",
                     "--set", "runtime.peer_wait=0.1", "--stop", "target:102@3", "--cont", "target:102@3.2",
@@ -256,7 +226,7 @@ def case_stall_long():
     for longer than its lease, starts again with a new participant (over UDP: the old shared-memory port
     is full of what was queued while it stalled), joins the run under way and is taken back as a
     restarted process. Realtime, as term_restart: rejoining takes a few tenths of a second of discovery."""
-    (d,) = pick_domains(ARGS.index)
+    d = h.domain()
     run = run_case("stall-long", "dispersed-free.yaml", d,
                    ["--seed", "2", "--set", "uav.count=12", "--clock", "realtime", "--set", "runtime.time_scale=2",
                     "--set", "time.t_hold=12", "--stop", "target:102@3", "--cont", "target:102@8",
@@ -270,7 +240,7 @@ def case_stall_long():
 def case_kill_land():
     """9 vs 3 with on_capture: land: 1, 2 and 3 mission agents killed at T = 6 s (the run without kills
     ends at 13.2 s); the mission succeeds."""
-    (d,) = pick_domains(ARGS.index)
+    d = h.domain()
     for ids in ([3], [3, 7], [3, 7, 8]):
         run = run_case(f"kill-land-{len(ids)}", "dispersed-free.yaml", d,
                        ["--set", "mission.on_capture=land", *kills(ids, 6), *(UDP if len(ids) > 1 else [])])
@@ -283,7 +253,7 @@ def case_kill_land():
 def case_term_restart():
     """SIGTERM of an agent (a clean exit: seen at once), and a SIGKILLed agent started again: it gets the
     scenario as a late joiner, rejoins, and the allocation (every agent's claim) includes it."""
-    (d,) = pick_domains(ARGS.index)
+    d = h.domain()
     run = run_case("term", "dispersed-free.yaml", d, ["--set", "uav.count=12", "--term", "agent:4@5"])
     s = run.summary()
     run.check_mission_ok(s)
@@ -302,23 +272,21 @@ def case_term_restart():
     r = fault(run, s, "restart", 3)
     if r.get("rejoined_tick") is None or r.get("allocated_tick") is None:
         run.fail(f"expected the restarted agent 3 to rejoin and be allocated, fault record {r}")
-    if not any(e["kind"] == "uav_rejoined" and e["uav_id"] == 3 for e in events(run)):
+    if not any(e["kind"] == "uav_rejoined" and e["uav_id"] == 3 for e in run.events()):
         run.fail("expected a uav_rejoined event for uav 3")
-    relog = lt.read(os.path.join(run.out, "logs", "agent-3.restart1.log"))
+    relog = run.log_text("agent-3.restart1.log")
     if "joined a run under way" not in relog:
         run.fail("expected agent-3.restart1.log to say it joined a run under way")
     # Ground truth: after it was allocated, the world records a target for uav 3 from its claims.
-    assigned = {int(row[8]) for row in run.read_csv() if row[2] == "3" and int(row[0]) > r["allocated_tick"]}
-    if not assigned or assigned == {-1}:
-        run.fail(f"expected uav 3 to claim a target after tick {r['allocated_tick']}, got {assigned}")
-    log(f"[{run.name}] agent 3 restarted at tick {r['injected_tick']}, rejoined at {r['rejoined_tick']} "
+    check_claims_again(run, 3, r["allocated_tick"])
+    h.log(f"[{run.name}] agent 3 restarted at tick {r['injected_tick']}, rejoined at {r['rejoined_tick']} "
         f"({r.get('rejoin_wall_s')} s wall), allocated at {r['allocated_tick']}")
 
 
 def case_kill_target():
     """A killed target process: the world declares it lost (it hovers, then is removed after
     runtime.lost_remove_after), the agents drop it at once and nobody is assigned to it any more."""
-    (d,) = pick_domains(ARGS.index)
+    d = h.domain()
     run = run_case("kill-target", "dispersed-free.yaml", d, ["--kill", "target:101@10", *LONG_HOLD],
                    expect_rc=(0, 1))
     s = run.summary()
@@ -338,7 +306,7 @@ def case_kill_target():
 def case_kill_world():
     """A killed world: every agent and target notices (lease), stops, logs it and exits with code 4 after
     --world-lost-exit; the launcher reports it, writes a summary, exits 1 and nothing hangs."""
-    (d,) = pick_domains(ARGS.index)
+    d = h.domain()
     t0 = time.monotonic()
     # At 5 s: this run (9 vs 3) rounds up at 10.2 s.
     run = run_case("kill-world", "dispersed-free.yaml", d, ["--kill", "world@5"], expect_rc=(1,), timeout=60)
@@ -368,33 +336,33 @@ def case_kill_world():
 
 def case_realtime_kill():
     """The detection bound on the realtime clock (time_scale 4): lost within DETECT_WALL_S of wall time."""
-    (d,) = pick_domains(ARGS.index)
+    d = h.domain()
     run = run_case("realtime-kill", "dispersed-free.yaml", d,
                    ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "uav.count=12",
                     "--kill", "agent:3@5", *LONG_HOLD], expect_rc=(0, 1))
     s = run.summary()
     f = check_lost(run, s, 3, realtime_scale=4)
-    log(f"[{run.name}] realtime: detection {f['detection_wall_s']} s wall = {f['detection_latency_s']} s sim")
+    h.log(f"[{run.name}] realtime: detection {f['detection_wall_s']} s wall = {f['detection_latency_s']} s sim")
 
 
 def case_chaos():
     """--chaos 2 --chaos-seed 7 in 3-8 s: the plan is the same every time (--plan), the run injects exactly it and
     recovers from each kill; 12 vs 3 still succeeds."""
-    (d,) = pick_domains(ARGS.index)
+    d = h.domain()
     args = ["--set", "uav.count=12", "--chaos", "2", "--chaos-seed", "7", "--chaos-window", "3:8", *UDP]
     plans = []
     for _ in range(2):
-        r = subprocess.run([ARGS.launch, scenario("dispersed-free.yaml"), *args, "--plan"], capture_output=True,
+        r = subprocess.run([h.ARGS.launch, h.scenario("dispersed-free.yaml"), *args, "--plan"], capture_output=True,
                            text=True, timeout=30)
         if r.returncode != 0:
-            raise Failure(f"expected --plan to exit 0, got {r.returncode}: {r.stderr}")
+            raise h.Failure(f"expected --plan to exit 0, got {r.returncode}: {r.stderr}")
         plans.append(r.stdout)
     if plans[0] != plans[1]:
-        raise Failure(f"expected the same chaos plan from the same seed, got {plans}")
+        raise h.Failure(f"expected the same chaos plan from the same seed, got {plans}")
     planned = [(int(m.group(1)), float(m.group(2))) for m in re.finditer(r"kill agent (\d+) @ ([\d.]+) s \(chaos\)",
                                                                           plans[0])]
     if len(planned) != 2:
-        raise Failure(f"expected 2 chaos kills in the plan, got {plans[0]!r}")
+        raise h.Failure(f"expected 2 chaos kills in the plan, got {plans[0]!r}")
     run = run_case("chaos", "dispersed-free.yaml", d, args)
     s = run.summary()
     run.check_mission_ok(s)
@@ -405,68 +373,25 @@ def case_chaos():
         check_lost(run, s, uid)
 
 
-class Forge:
+class Forge(h.Tool):
     """roundup-forge on a domain: started by the test, killed by its pid if it does not exit by itself."""
 
     def __init__(self, name, domain, extra=()):
-        self.log_path = os.path.join(ARGS.out, name + ".forge.log")
-        self.cmd = [os.path.join(os.path.dirname(ARGS.launch), "roundup-forge"), "--domain", str(domain),
-                    "--startup-timeout", "30", "--duration", "60", *extra]
-        log(f"[{name}] $ {' '.join(self.cmd)}")
-        os.makedirs(ARGS.out, exist_ok=True)
-        with open(self.log_path, "wb") as out:
-            self.proc = subprocess.Popen(self.cmd, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        os.makedirs(h.ARGS.out, exist_ok=True)
+        super().__init__(name + "-forge", "roundup-forge",
+                         ["--domain", domain, "--startup-timeout", 30, "--duration", 60, *extra], 10)
+        self.start()
 
-    def finish(self, timeout=10):
-        try:
-            return self.proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait(timeout=10)
-            raise Failure(f"expected roundup-forge to exit once the world ended the run; killed it\n"
-                          f"{lt.tail(self.log_path)}")
+    def finish(self):
+        return self.wait("expected roundup-forge to exit once the world ended the run")
 
     def text(self):
-        return lt.read(self.log_path)
+        return self.stdout() + self.stderr()
 
 
-def wait_for_log(path, needle, timeout, proc):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and proc.poll() is None:
-        try:
-            if needle in lt.read(path):
-                return True
-        except OSError:
-            pass
-        time.sleep(0.05)
-    return False
-
-
-def case_bad_samples():
-    """roundup-forge publishes invalid samples of every kind during a real lockstep run: each is rejected
-    at the edge and counted, each process logs it once per source, and the run is byte-identical to
-    roundup-sim's (nothing forged got through, nothing stalled). Then a second process using agent 1's id
-    (realtime): its samples are rejected as duplicates and agent 1 stays the one flying."""
-    (d,) = pick_domains(ARGS.index)
-    forge = Forge("bad-samples", d)
-    try:
-        sim_out = lt.run_sim("bad-samples-sim", scenario("smoke.yaml"))
-        run = run_case("bad-samples", "smoke.yaml", d, [])
-        rc = forge.finish()
-    finally:
-        if forge.proc.poll() is None:
-            forge.proc.kill()
-            forge.proc.wait(timeout=10)
-    if rc != 0:
-        run.fail(f"expected roundup-forge to exit 0, got {rc}\n{lt.tail(forge.log_path)}")
-    m = re.search(r"wrote (\d+) forged samples", forge.text())
-    if not m or int(m.group(1)) < 100:
-        run.fail(f"expected the forge to write at least 100 samples during the run:\n{lt.tail(forge.log_path)}")
-    a = lt.read(os.path.join(run.out, "trajectories.csv"))
-    b = lt.read(os.path.join(sim_out, "trajectories.csv"))
-    if a != b:
-        run.fail(f"expected the run under forged samples to be identical to roundup-sim's; first difference at "
-                 f"{lt.first_difference(a, b)}")
+def check_forged_rejections(run):
+    """What the world and every process of a run under forged samples rejected: each kind counted in
+    summary.json, each (topic, source) logged once, the agents' rejection summaries complete."""
     rej = run.summary().get("rejected_samples", {})
     want = {"command": ["not_finite", "unknown_id", "stale_tick", "future_tick"],
             "claim": ["not_finite", "unknown_id", "wrong_role"]}
@@ -480,9 +405,8 @@ def case_bad_samples():
     if not agents or not all(v.get("perception", {}).get("not_finite", 0) > 0 for v in agents.values()):
         run.fail(f"expected summary.json rejected_samples_by_process with every agent's perception.not_finite "
                  f"> 0, got {by_proc}")
-    logs = os.path.join(run.out, "logs")
-    for name in sorted(os.listdir(logs)):
-        text = lt.read(os.path.join(logs, name))
+    for name in sorted(os.listdir(os.path.join(run.out, "logs"))):
+        text = run.log_text(name)
         per_source = re.findall(r"rejected a (\w+) sample .* from (.*?): ", text)
         if len(per_source) != len(set(per_source)):
             run.fail(f"expected {name} to log each rejecting (topic, source) once, got {per_source}")
@@ -494,27 +418,45 @@ def case_bad_samples():
             if not re.search(r"perception:[^;\n]* unknown_id", text):
                 run.fail(f"expected {name}'s rejection summary to count perception unknown_id (a forged claim "
                          f"inside a perception)")
-    if "sensor: not_finite" not in lt.read(os.path.join(logs, "agent-2.log")) or \
-            "foreign_source" not in lt.read(os.path.join(logs, "agent-2.log")):
+    if "sensor: not_finite" not in run.log_text("agent-2.log") or \
+            "foreign_source" not in run.log_text("agent-2.log"):
         run.fail("expected agent 2 to reject the forged sensor frames (not_finite, foreign_source)")
-    log(f"[{run.name}] identical to roundup-sim under {m.group(1)} forged samples; world rejected {rej}")
+    return rej
 
-    # A second process using a live id.
-    run = Launch("duplicate", scenario("smoke.yaml"), d,
-                 ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "time.t_max=20"],
-                 timeout=60).start()
-    forge = None
-    try:
-        if not wait_for_log(os.path.join(run.out, "logs", "world.log"), "starting", 30, run.proc):
+
+def check_forged_run(d):
+    """roundup-forge during a lockstep smoke run: rejected, and the run is roundup-sim's."""
+    with h.Group() as g:
+        forge = g.add(Forge("bad-samples", d))
+        sim_out = h.run_sim("bad-samples-sim", h.scenario("smoke.yaml"))
+        run = run_case("bad-samples", "smoke.yaml", d, [])
+        rc = forge.finish()
+    if rc != 0:
+        run.fail(f"expected roundup-forge to exit 0, got {rc}\n{forge.diagnostics()}")
+    m = re.search(r"wrote (\d+) forged samples", forge.text())
+    if not m or int(m.group(1)) < 100:
+        run.fail(f"expected the forge to write at least 100 samples during the run:\n{forge.diagnostics()}")
+    a = h.read(os.path.join(run.out, "trajectories.csv"))
+    b = h.read(os.path.join(sim_out, "trajectories.csv"))
+    if a != b:
+        run.fail(f"expected the run under forged samples to be identical to roundup-sim's; first difference at "
+                 f"{h.first_difference(a, b)}")
+    rej = check_forged_rejections(run)
+    h.log(f"[{run.name}] identical to roundup-sim under {m.group(1)} forged samples; world rejected {rej}")
+
+
+def check_impostor(d):
+    """A second process using agent 1's id (realtime): its samples are rejected as duplicates."""
+    with h.Group() as g:
+        run = g.add(h.Launch("duplicate", h.scenario("smoke.yaml"), d,
+                             ["--clock", "realtime", "--set", "runtime.time_scale=4", "--set", "time.t_max=20"],
+                             timeout=60)).start()
+        if not h.wait_for_log(os.path.join(run.out, "logs", "world.log"), "starting", 30, run.proc):
             run.kill_everything()
             run.fail("expected the world to start within 30 s")
-        forge = Forge("duplicate", d, ["--as", "agent:1"])
+        forge = g.add(Forge("duplicate", d, ["--as", "agent:1"]))
         run.wait()
         forge.finish()
-    finally:
-        if forge and forge.proc.poll() is None:
-            forge.proc.kill()
-            forge.proc.wait(timeout=10)
     run.check_cleanup()
     run.expect_rc(0, 1)
     s = run.summary()
@@ -525,16 +467,26 @@ def case_bad_samples():
     if 1 in s.get("uavs_lost", []):
         run.fail(f"expected agent 1 not to be lost because of its impostor, uavs_lost {s.get('uavs_lost')}")
     for i in (2, 3):
-        if "duplicate_id" not in lt.read(os.path.join(run.out, "logs", f"agent-{i}.log")):
+        if "duplicate_id" not in run.log_text(f"agent-{i}.log"):
             run.fail(f"expected agent {i} to reject the impostor's perceptions/claims as duplicate_id")
-    log(f"[{run.name}] impostor of agent 1 rejected: {rej}")
+    h.log(f"[{run.name}] impostor of agent 1 rejected: {rej}")
+
+
+def case_bad_samples():
+    """roundup-forge publishes invalid samples of every kind during a real lockstep run: each is rejected
+    at the edge and counted, each process logs it once per source, and the run is byte-identical to
+    roundup-sim's (nothing forged got through, nothing stalled). Then a second process using agent 1's id
+    (realtime): its samples are rejected as duplicates and agent 1 stays the one flying."""
+    d = h.domain()
+    check_forged_run(d)
+    check_impostor(d)
 
 
 def case_bad_input():
     """Bad scenarios the first check did not cover, and bad fault specs: exit code 2, one message naming
     the file, the key (or flag) and what is allowed, nothing spawned (no processes line, no logs)."""
-    (d,) = pick_domains(ARGS.index)
-    os.makedirs(ARGS.out, exist_ok=True)
+    d = h.domain()
+    os.makedirs(h.ARGS.out, exist_ok=True)
     files = {
         "syntax": "name: syntax\nuav: {count: 3\n",
         "type": "name: type\nuav:\n  count: [1, 2]\n",
@@ -544,10 +496,9 @@ def case_bad_input():
     }
     paths = {}
     for name, text in files.items():
-        paths[name] = os.path.join(ARGS.out, name + ".yaml")
-        with open(paths[name], "w") as f:
-            f.write(text)
-    smoke = scenario("smoke.yaml")
+        paths[name] = h.out_path(name + ".yaml")
+        h.write(paths[name], text)
+    smoke = h.scenario("smoke.yaml")
     cases = [
         ("syntax", paths["syntax"], [], ["syntax.yaml:3:1", "YAML syntax error"]),
         ("type", paths["type"], [], ["type.yaml", "uav.count", "expected an integer"]),
@@ -568,17 +519,7 @@ def case_bad_input():
         ("chaos-window", smoke, ["--chaos", "1", "--chaos-window", "9:x"], ["--chaos-window '9:x'", "FROM:TO"]),
     ]
     for name, scen, extra, needles in cases:
-        run = Launch(f"bad-{name}", scen, d, extra, timeout=30).start()
-        run.wait()
-        run.expect_rc(2)
-        err = run.stderr()
-        for n in needles:
-            if n not in err:
-                run.fail(f"expected stderr to contain {n!r}")
-        if "processes:" in err or os.path.exists(os.path.join(run.out, "logs")):
-            run.fail("expected nothing to be spawned")
-        run.check_cleanup(expect_pids=False)
-        log(f"[{run.name}] exit 2: {err.strip().splitlines()[-1][:160] if err.strip() else ''}")
+        h.expect_rejected(f"bad-{name}", scen, d, extra, needles)
 
 
 CASES = {
@@ -595,22 +536,6 @@ CASES = {
     "chaos": case_chaos,
 }
 
-ARGS = None
-
-
-def main():
-    global ARGS
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("case", choices=sorted(CASES))
-    ap.add_argument("--index", type=int, required=True)
-    ap.add_argument("--launch", required=True)
-    ap.add_argument("--sim", required=True)
-    ap.add_argument("--scenarios", required=True)
-    ap.add_argument("--out", required=True)
-    ARGS = ap.parse_args()
-    lt.ARGS = ARGS
-    return lt.run_case(CASES, ARGS.case, ARGS.out)
-
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(h.main(__doc__, CASES, ("launch", "sim", "scenarios", "out")))

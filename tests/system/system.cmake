@@ -4,6 +4,8 @@
 # files, that no process is left and that no shared-memory file of the run's
 # DDS domain stays in /dev/shm. Each test picks its own DDS domains from its
 # index and the driver's pid. RUN_SERIAL: each one spawns many processes.
+# The three drivers (launch_test.py, tools_test.py, fault_test.py) share
+# tests/system/harness.py: arguments, domains, processes, cleanup checks.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 set(ROUNDUP_SYSTEM_DRIVER ${CMAKE_CURRENT_LIST_DIR}/launch_test.py)

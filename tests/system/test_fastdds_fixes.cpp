@@ -1,7 +1,7 @@
 // Work-arounds for two Fast DDS 2.9.1 asserts that abort a process, with
 // real participants on DDS domains of the test's own: the lease-check race
-// (common/src/fastdds_fixes.cpp) and the sample read after its release by a
-// writer with positive ACKs disabled (Node::writer_qos, dds_node.cpp).
+// (common/dds/src/fastdds_fixes.cpp) and the sample read after its release by a
+// writer with positive ACKs disabled (Node::writer_qos, dds/src/node.cpp).
 
 #include <unistd.h>
 
@@ -12,18 +12,18 @@
 #include <thread>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <gtest/gtest.h>
 
-#include "roundup/common/dds_convert.hpp"
-#include "roundup/common/dds_node.hpp"
-#include "roundup/common/fastdds_fixes.hpp"
 #include "roundup/common/messages.hpp"
+#include "roundup/dds/convert.hpp"
+#include "roundup/dds/fastdds_fixes.hpp"
+#include "roundup/dds/node.hpp"
 
 namespace {
 
@@ -63,9 +63,7 @@ int write_and_take(fdds::DataWriter* w, fdds::DataReader* r, int n) {
   return taken;
 }
 
-TEST(FastddsFixes, TheLibraryCallsTheRaceFreeLeaseCheck) {
-  EXPECT_TRUE(roundup::dds::lease_check_fix_active());
-}
+TEST(FastddsFixes, TheLibraryCallsTheRaceFreeLeaseCheck) { EXPECT_TRUE(roundup::dds::lease_check_fix_active()); }
 
 // Without the fix this aborts the test process (SIGABRT on the assert in
 // PDP.cpp) in about one run in three: ten participants with a 20 ms lease,

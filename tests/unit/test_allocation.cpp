@@ -156,10 +156,9 @@ TEST(Capacities, RejectsBadArguments) {
 double slot_cost(const PursuerState& p, const Vec2& slot, const Cluster& cl, double hysteresis,
                  const std::vector<TargetTrack>& targets) {
   double w = (p.position - slot).norm();
-  const bool prev_exists = std::any_of(targets.begin(), targets.end(),
-                                       [&p](const TargetTrack& t) { return t.id == p.previous_target; });
-  const bool member = std::find(cl.target_ids.begin(), cl.target_ids.end(), p.previous_target) !=
-                      cl.target_ids.end();
+  const bool prev_exists =
+      std::any_of(targets.begin(), targets.end(), [&p](const TargetTrack& t) { return t.id == p.previous_target; });
+  const bool member = std::find(cl.target_ids.begin(), cl.target_ids.end(), p.previous_target) != cl.target_ids.end();
   if (p.previous_target >= 0 && prev_exists && !member) w += hysteresis;
   return w;
 }
@@ -192,9 +191,8 @@ std::vector<TestSlot> rebuild_slots(const Allocation& a, const std::vector<Pursu
 }
 
 /// Minimum over all bijections pursuers -> slots (n! permutations).
-double brute_force_allocation(const std::vector<PursuerState>& ps,
-                              const std::vector<TestSlot>& slots, const Allocation& a,
-                              const AllocationParams& ap, const std::vector<TargetTrack>& ts) {
+double brute_force_allocation(const std::vector<PursuerState>& ps, const std::vector<TestSlot>& slots,
+                              const Allocation& a, const AllocationParams& ap, const std::vector<TargetTrack>& ts) {
   std::vector<int> perm(slots.size());
   std::iota(perm.begin(), perm.end(), 0);
   double best = std::numeric_limits<double>::infinity();
@@ -202,8 +200,7 @@ double brute_force_allocation(const std::vector<PursuerState>& ps,
     double total = 0;
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const TestSlot& s = slots[static_cast<std::size_t>(perm[i])];
-      total += slot_cost(ps[i], s.position, a.clusters[static_cast<std::size_t>(s.cluster)],
-                         ap.hysteresis, ts);
+      total += slot_cost(ps[i], s.position, a.clusters[static_cast<std::size_t>(s.cluster)], ap.hysteresis, ts);
     }
     best = std::min(best, total);
   } while (std::next_permutation(perm.begin(), perm.end()));
@@ -212,8 +209,7 @@ double brute_force_allocation(const std::vector<PursuerState>& ps,
 
 /// Random case: `n` pursuers, two targets either far apart (dispersed) or
 /// close (formation), random previous targets.
-void random_case(Rng& rng, int n, bool formation, std::vector<PursuerState>& ps,
-                 std::vector<TargetTrack>& ts) {
+void random_case(Rng& rng, int n, bool formation, std::vector<PursuerState>& ps, std::vector<TargetTrack>& ts) {
   ps.clear();
   ts.clear();
   const Vec2 t1(rng.uniform(40, 80), rng.uniform(40, 160));
@@ -228,8 +224,7 @@ void random_case(Rng& rng, int n, bool formation, std::vector<PursuerState>& ps,
   }
 }
 
-void check_against_brute_force(int n, bool formation, int seeds,
-                               const std::vector<std::vector<int>>& allowed_caps) {
+void check_against_brute_force(int n, bool formation, int seeds, const std::vector<std::vector<int>>& allowed_caps) {
   Rng rng(1000 + static_cast<uint64_t>(n), formation ? 1 : 2);
   const AllocationParams ap = still_params();
   for (int s = 0; s < seeds; ++s) {
@@ -244,22 +239,19 @@ void check_against_brute_force(int n, bool formation, int seeds,
         << "n=" << n << " seed " << s;
     const auto slots = rebuild_slots(a, ps, ap);
     ASSERT_EQ(slots.size(), ps.size());
-    EXPECT_NEAR(a.total_cost, brute_force_allocation(ps, slots, a, ap, ts), 1e-9)
-        << "n=" << n << " seed " << s;
+    EXPECT_NEAR(a.total_cost, brute_force_allocation(ps, slots, a, ap, ts), 1e-9) << "n=" << n << " seed " << s;
     // Every assignment is on its own slot, with the cost it claims.
     std::vector<int> used(slots.size(), 0);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const Assignment& as = a.assignments[i];
       ASSERT_EQ(as.pursuer_id, ps[i].id);
-      const auto it = std::find_if(slots.begin(), slots.end(), [&as](const TestSlot& t) {
-        return t.cluster == as.cluster && t.index == as.slot;
-      });
+      const auto it = std::find_if(slots.begin(), slots.end(),
+                                   [&as](const TestSlot& t) { return t.cluster == as.cluster && t.index == as.slot; });
       ASSERT_NE(it, slots.end());
       ++used[static_cast<std::size_t>(it - slots.begin())];
       EXPECT_NEAR((as.slot_position - it->position).norm(), 0.0, 1e-9);
       EXPECT_NEAR(as.cost,
-                  slot_cost(ps[i], it->position, a.clusters[static_cast<std::size_t>(as.cluster)],
-                            ap.hysteresis, ts),
+                  slot_cost(ps[i], it->position, a.clusters[static_cast<std::size_t>(as.cluster)], ap.hysteresis, ts),
                   1e-9);
     }
     for (int u : used) EXPECT_EQ(u, 1);
@@ -394,8 +386,7 @@ TEST(Hungarian, NearestMemberTieGoesToSmallerId) {
   // Swarm centroid on the cluster centre: theta0 = 0, so slot 0 is at
   // (115, 100), exactly as far from 101 (100, 95) as from 102 (100, 105).
   const std::vector<TargetTrack> ts{tgt(102, 100, 105), tgt(101, 100, 95)};
-  const std::vector<PursuerState> ps{pur(1, 150, 100), pur(2, 50, 100), pur(3, 100, 150),
-                                     pur(4, 100, 50)};
+  const std::vector<PursuerState> ps{pur(1, 150, 100), pur(2, 50, 100), pur(3, 100, 150), pur(4, 100, 50)};
   AllocationParams ap = still_params();
   ap.k = 2;
   const Allocation a = allocate_hungarian(ps, ts, 0, 0.1, ap, kArena);
@@ -476,13 +467,12 @@ TEST(Hungarian, IndependentOfInputOrder) {
   std::vector<PursuerState> ps;
   std::vector<TargetTrack> ts;
   for (int j = 0; j < 4; ++j) {
-    ts.push_back(tgt(101 + j, rng.uniform(30, 170), rng.uniform(30, 170), rng.uniform(-3, 3),
-                     rng.uniform(-3, 3), 40 + j));
+    ts.push_back(
+        tgt(101 + j, rng.uniform(30, 170), rng.uniform(30, 170), rng.uniform(-3, 3), rng.uniform(-3, 3), 40 + j));
   }
   ts[1].position = ts[0].position + Vec2(6, 4);  // a group
   for (int i = 0; i < 11; ++i) {
-    ps.push_back(pur(i + 1, rng.uniform(5, 195), rng.uniform(5, 195),
-                     i % 3 == 0 ? -1 : 101 + i % 4));
+    ps.push_back(pur(i + 1, rng.uniform(5, 195), rng.uniform(5, 195), i % 3 == 0 ? -1 : 101 + i % 4));
   }
   const Allocation ref = allocate_hungarian(ps, ts, 45, 0.1, ap, kArena);
   const Allocation ref_g = allocate_greedy(ps, ts, 45, 0.1, ap, kArena);
@@ -520,8 +510,7 @@ TEST(Hungarian, NoTargetsLeavesEveryoneUnassigned) {
   }
   EXPECT_EQ(a.assignments[0].slot_position, Vec2(30, 40));
   EXPECT_DOUBLE_EQ(a.total_cost, 0.0);
-  EXPECT_TRUE(allocate_hungarian({}, {tgt(101, 5, 5)}, 0, 0.1, still_params(), kArena)
-                  .assignments.empty());
+  EXPECT_TRUE(allocate_hungarian({}, {tgt(101, 5, 5)}, 0, 0.1, still_params(), kArena).assignments.empty());
 }
 
 TEST(Hungarian, RejectsDuplicateIdsAndNonFinite) {
@@ -550,7 +539,7 @@ TEST(Greedy, EveryoneTakesTheNearestTargetWithoutCapacity) {
     ASSERT_NE(as, nullptr);
     EXPECT_EQ(as->target_id, 101);  // previous target 102 ignored
     EXPECT_EQ(as->cluster, 0);
-    EXPECT_EQ(as->slot, id - 1);    // rank by id
+    EXPECT_EQ(as->slot, id - 1);  // rank by id
   }
   // Goals at r_enc from the target, on the pursuer's side.
   EXPECT_NEAR((a.find(3)->slot_position - Vec2(60, 50)).norm(), 0.0, 1e-12);
@@ -571,15 +560,14 @@ TEST(Greedy, TiesGoToTheSmallerTargetId) {
 TEST(Greedy, PreviousTargetIsIgnored) {
   // 101 is 10 m away, 102 (its previous target) 12 m: greedy has no memory.
   const std::vector<TargetTrack> ts{tgt(101, 90, 100), tgt(102, 112, 100)};
-  const Allocation a =
-      allocate_greedy({pur(1, 100, 100, 102)}, ts, 0, 0.1, still_params(), kArena);
+  const Allocation a = allocate_greedy({pur(1, 100, 100, 102)}, ts, 0, 0.1, still_params(), kArena);
   EXPECT_EQ(a.find(1)->target_id, 101);
 }
 
 TEST(Greedy, CoincidentGoesToPlusXAndIsClamped) {
   const AllocationParams ap = still_params();
-  const Allocation a = allocate_greedy({pur(1, 100, 100), pur(2, 195, 50)},
-                                       {tgt(101, 100, 100), tgt(102, 195, 50)}, 0, 0.1, ap, kArena);
+  const Allocation a =
+      allocate_greedy({pur(1, 100, 100), pur(2, 195, 50)}, {tgt(101, 100, 100), tgt(102, 195, 50)}, 0, 0.1, ap, kArena);
   EXPECT_NEAR((a.find(1)->slot_position - Vec2(110, 100)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((a.find(2)->slot_position - Vec2(kArena.width - ap.slot_margin, 50)).norm(), 0.0, 1e-12);
   EXPECT_EQ(a.clusters.size(), 2u);

@@ -146,8 +146,7 @@ TEST(Assignment, MatchesBruteForceOnRandomInstances) {
     if (std::isfinite(best)) {
       ++feasible;
       const auto a = solve_assignment(c);
-      EXPECT_NEAR(checked_cost(c, a), best, 1e-9) << "trial " << trial << " " << rows << "x"
-                                                  << cols;
+      EXPECT_NEAR(checked_cost(c, a), best, 1e-9) << "trial " << trial << " " << rows << "x" << cols;
     } else {
       ++infeasible;
       EXPECT_THROW(solve_assignment(c), std::runtime_error) << "trial " << trial;
@@ -173,8 +172,7 @@ TEST(Assignment, SquareFiniteWithManyTiesMatchesBruteForce) {
         c(i, j) = trial % 2 == 0 ? std::floor(rng.uniform(0.0, 3.0)) : rng.uniform(0.0, 1.0);
       }
     }
-    EXPECT_NEAR(checked_cost(c, solve_assignment(c)), brute_force_min_cost(c), 1e-9)
-        << "trial " << trial;
+    EXPECT_NEAR(checked_cost(c, solve_assignment(c)), brute_force_min_cost(c), 1e-9) << "trial " << trial;
   }
   // Degenerate: every entry equal, and rows that are all identical.
   const Eigen::MatrixXd same = Eigen::MatrixXd::Constant(40, 40, 3.5);
@@ -240,10 +238,9 @@ TEST(Assignment, MatchesMinCostFlowOn60x60) {
     double p_inf;
     bool integer;  // costs in {0..5}: many ties
   };
-  for (const Shape s : {Shape{60, 60, 0.0, false}, Shape{60, 60, 0.5, false},
-                        Shape{40, 60, 0.0, false}, Shape{60, 40, 0.3, false},
-                        Shape{60, 60, 0.0, true}, Shape{80, 80, 0.0, true},
-                        Shape{50, 70, 0.2, true}}) {
+  for (const Shape s :
+       {Shape{60, 60, 0.0, false}, Shape{60, 60, 0.5, false}, Shape{40, 60, 0.0, false}, Shape{60, 40, 0.3, false},
+        Shape{60, 60, 0.0, true}, Shape{80, 80, 0.0, true}, Shape{50, 70, 0.2, true}}) {
     const Eigen::MatrixXd c = random_matrix(rng, s.rows, s.cols, s.p_inf, s.integer);
     const double reference = min_cost_flow(c);
     ASSERT_TRUE(std::isfinite(reference));

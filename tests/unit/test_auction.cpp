@@ -2,8 +2,8 @@
 // truth) and method auction: on random instances with capacities the
 // synchronous auction settles within its round bound and is within
 // n * epsilon of the exact optimum (Bertsekas); its result is conflict-free.
-#include <map>
 #include <gtest/gtest.h>
+#include <map>
 
 #include <algorithm>
 #include <cmath>
@@ -67,7 +67,10 @@ TEST(SlotProblem, SearchReserveLeavesOnlySparePursuersWithoutASlot) {
   int free = 0;
   std::map<int, int> per_target;
   for (const auto& x : a.assignments) {
-    if (x.cluster < 0) ++free; else ++per_target[x.target_id];
+    if (x.cluster < 0)
+      ++free;
+    else
+      ++per_target[x.target_id];
   }
   EXPECT_EQ(free, 3);
   EXPECT_EQ(per_target[101], 3);
@@ -85,8 +88,8 @@ double optimum(const SlotProblem& pr) {
 std::vector<Pin> pins_of(const Allocation& a) {
   std::vector<Pin> out;
   for (const auto& x : a.assignments)
-    out.push_back(Pin{x.pursuer_id, x.cluster >= 0 ? a.clusters[static_cast<std::size_t>(x.cluster)].key() : -1,
-                      x.slot});
+    out.push_back(
+        Pin{x.pursuer_id, x.cluster >= 0 ? a.clusters[static_cast<std::size_t>(x.cluster)].key() : -1, x.slot});
   return out;
 }
 
@@ -140,7 +143,9 @@ TEST(Pins, APinnedPursuerGetsItsSlotAndTheRestIsOptimal) {
   ASSERT_NE(f1, nullptr);
   int want = -1;
   for (int j = 0; j < static_cast<int>(pr.slots.size()); ++j)
-    if (!(pr.slots[static_cast<std::size_t>(j)].cluster == f1->cluster && pr.slots[static_cast<std::size_t>(j)].index == f1->slot)) want = j;
+    if (!(pr.slots[static_cast<std::size_t>(j)].cluster == f1->cluster &&
+          pr.slots[static_cast<std::size_t>(j)].index == f1->slot))
+      want = j;
   ASSERT_GE(want, 0);
   const Slot& ws = pr.slots[static_cast<std::size_t>(want)];
   const int key = pr.frame.clusters[static_cast<std::size_t>(ws.cluster)].key();

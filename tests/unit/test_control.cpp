@@ -233,8 +233,8 @@ TEST(SwarmTerm, ZeroWhenInvalidOrCoincident) {
 // ---------------------------------------------------------------- unicycle
 
 TEST(ToUnicycle, HandValues) {
-  UavParams up;     // v_max 10, r_min 5
-  ControlParams cp; // k_heading 3, v_turn_min 6
+  UavParams up;      // v_max 10, r_min 5
+  ControlParams cp;  // k_heading 3, v_turn_min 6
   // straight ahead: v = 10, omega = 0
   UnicycleCommand c = to_unicycle(Vec2(10, 0), 0.0, 10.0, up, cp);
   EXPECT_NEAR(c.v, 10.0, kEps);
@@ -444,7 +444,7 @@ TEST(ComputeTerms, HandCombination) {
   n2.id = 3;
   n2.position = Vec2(100, 120);  // farthest, r = 20: 0.05*(0,20)*(10/20) = (0, 0.5)
   n3.id = 4;
-  n3.position = Vec2(100, 93);   // r = 7, neither nearest nor farthest
+  n3.position = Vec2(100, 93);  // r = 7, neither nearest nor farthest
   in.uavs = {n3, n2, n1};
   NeighbourView tg;
   tg.id = 101;
@@ -749,8 +749,8 @@ TEST(SafetyFilter, NeverClosesInOnANeighbourWithinOneStep) {
   // 3.5 - 2 = 1.5 m < 2 + 10 * 0.1 = 3 m, the position after one tick may not
   // be closer to the other's current position than now.
   // Hovering must be safe over the horizon here, else the escape rule
-  // relaxes the one-step rule: so the 2.25 s horizon (the default until
-  // 2026-12-18). Over the 3 s default the neighbour's growing doubt rates
+  // relaxes the one-step rule: so a 2.25 s horizon (an earlier default).
+  // Over the 3 s default the neighbour's growing doubt rates
   // hovering below 0.75 of the margin, and the escape rule lets the gap
   // shrink to half the margin, no further (below).
   ControlParams cp;
@@ -878,7 +878,7 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
   EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);
 }
 
-// A squeeze (2026-12-18): a pursuer flew at full speed into the 6 m passage
+// A squeeze: a pursuer flew at full speed into the 6 m passage
 // between a static obstacle and a moving one, fled the moving one into the
 // static one's margin, and hovered there pinned until the moving one came
 // (dispersed-mixed seed 371). With control.squeeze_width, a roll-out point
@@ -889,7 +889,7 @@ TEST(SafetyFilter, EscapesAMovingObstacleWhenStoppedBeforeAStaticOne) {
 // not the squeeze's (3 + 3 - 3) / 2 = 1.5 m.
 TEST(SafetyFilter, ASqueezeBetweenAStaticAndAMovingObstacleCountsBothGaps) {
   ControlParams cp;
-  cp.obstacle_unsure = 0.0;  // the obstacle's course is known: only the squeeze rates the passage
+  cp.velocity_unsure = 0.0;  // the obstacle's course is known: only the squeeze rates the passage
   const UavParams up;
   const ArenaParams arena;
   ControlInput in = at_100_nose_east();
@@ -929,7 +929,7 @@ TEST(SafetyFilter, ASqueezeBetweenAStaticAndAMovingObstacleCountsBothGaps) {
   EXPECT_FALSE(changed);
 }
 
-// Most collisions left (2026-12-18) were pursuers pinned a few tenths of a
+// Most collisions left before the pin penalty were pursuers pinned a few tenths of a
 // metre from a static obstacle, nose in, where neither turning circle is
 // free, until a moving obstacle came: they had stepped there while fleeing
 // something else. A step after which the better turning circle keeps less
@@ -939,8 +939,8 @@ TEST(SafetyFilter, ASqueezeBetweenAStaticAndAMovingObstacleCountsBothGaps) {
 // 5 m/s on a right turn without the penalty, a step after which neither
 // circle keeps that floor; with it, a command that can still turn round.
 TEST(SafetyFilter, AStepIntoAPoseThatCannotTurnRoundRanksLower) {
-  // The geometry was built for the 2.25 s horizon, the default until
-  // 2026-12-18. With 3 s the obstacle from behind is judged to reach every
+  // The geometry was built for a 2.25 s horizon (an earlier default).
+  // With 3 s the obstacle from behind is judged to reach every
   // command that can still turn round, and the last tier takes the right
   // turn into the pin (its clearance less the penalty is still the best).
   ControlParams cp;
@@ -1003,8 +1003,8 @@ TEST(SafetyFilter, StepRuleHoldsForTheWorldsHeadingPerturbation) {
   for (double turn : {-dth, 0.0, dth}) EXPECT_GE(gap_after(c.v, turn), gap0 - 1e-9) << "turn " << turn;
 }
 
-// Seen in dispersed-mixed seed 28 (2026-12-17, with a fusion rule that was
-// not kept; the default build has the same deadlock elsewhere, e.g. seed
+// Seen in dispersed-mixed seed 28 (with a fusion rule that was not kept;
+// the default build has the same deadlock elsewhere, e.g. seed
 // 33): UAV 6 hovers 4.2 m (surface gap) east of a static obstacle, heading
 // -134 deg, its slot 88 m away at 141 deg, behind the obstacle. The short way round (right) meets the
 // obstacle; the long way (left) is safe but points away from the slot at
@@ -1025,9 +1025,9 @@ TEST(SafetyFilter, HoversWithItsGoalBehindAnObstacleUnlessATurnIsCommitted) {
   ControlInput in = stuck_east_of_an_obstacle();
   const Vec2 desired = 10.0 * Vec2(std::cos(141.0 * kPi / 180.0), std::sin(141.0 * kPi / 180.0));
   const UnicycleCommand nominal = to_unicycle(desired, in.heading, 10.0, up, cp);
-  ASSERT_LT(nominal.omega, 0.0);  // the law turns the short way (right)
+  ASSERT_LT(nominal.omega, 0.0);                                         // the law turns the short way (right)
   EXPECT_EQ(safety_filter(in, nominal, desired, cp, up, arena).v, 0.0);  // the deadlock
-  in.turn_commit = 1;  // left, the long way
+  in.turn_commit = 1;                                                    // left, the long way
   const UnicycleCommand c = safety_filter(in, nominal, desired, cp, up, arena);
   ASSERT_GT(c.v, 0.0);
   EXPECT_GT(c.omega, 0.0);
@@ -1076,7 +1076,7 @@ TEST(SafetyFilter, TheLawsOwnCommandStandsWhenItTurnsTheCommittedWay) {
 TEST(TurnCommitment, CommitsTheLongWayAfterHoveringTurnAfter) {
   ControlParams cp;  // turn_after 2 s, hover_below 0.5 m/s
   TurnCommitment t;
-  const double right = -1.5;  // the desired direction 86 deg to the right
+  const double right = -1.5;      // the desired direction 86 deg to the right
   for (int k = 0; k < 20; ++k) {  // 20 ticks of 0.1 s hovering: 2 s
     EXPECT_EQ(t.before(right, 5.0, cp, 0.1), 0) << "tick " << k;
     t.after({0.0, 0.0}, 5.0, cp);
@@ -1160,21 +1160,19 @@ TEST(TurnCommitment, OffWhenTurnAfterIsZero) {
 // (-1, 0).
 TEST(ObstacleModel, AssumedGapsByHand) {
   ControlParams cp;
-  cp.obstacle_unsure = 2.0;
-  const UavParams up;  // radius 1
+  cp.velocity_unsure = 0.5;  // the sensed velocity is off by up to 0.5 m/s
+  const UavParams up;        // radius 1
   ControlInput in;
   const ObstacleView o{Vec2(20, 0), Vec2(-1, 0), 5.0};
-  // drift (no redraw known): centre (20 - 3, 0) after 3 s, less 2 m/s x 3 s:
-  // 17 - 5 - 1 - 6 = 5.
-  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 3.0, cp, up), 5.0, kEps);
-  // redraw in 1 s, components of the new velocity in [-1, 2], sensed
-  // velocity off by up to 0.5 m/s:
+  // never redrawn (the default motion): centre (20 - 3, 0) after 3 s, less
+  // 0.5 m/s x 3 s: 17 - 5 - 1 - 1.5 = 9.5.
+  EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 3.0, cp, up), 9.5, kEps);
+  // redraw in 1 s, components of the new velocity in [-1, 2]:
   in.obstacle_motion = ObstacleMotion{1.0, -1.0, 2.0};
-  cp.velocity_unsure = 0.5;
   // before the redraw: centre (19, 0), 19 - 6 - 0.5 x 1 = 12.5
   EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 1.0, cp, up), 12.5, kEps);
   // 3 s: (19, 0) after 1 s, then 2 s of at most -1 m/s in x: (17, 0),
-  // 17 - 6 - 0.5 = 10.5 (the drift model's doubt would say 5)
+  // 17 - 6 - 0.5 = 10.5
   EXPECT_NEAR(assumed_obstacle_gap(in, Vec2(0, 0), o, 3.0, cp, up), 10.5, kEps);
   // towards (30, 10) it can go at up to (2, 2): (19, 0) + 2 x (2, 2) =
   // (23, 4), sqrt(7^2 + 6^2) - 6 - 0.5
@@ -1188,8 +1186,7 @@ TEST(ObstacleModel, AssumedGapsByHand) {
 }
 
 TEST(ObstacleModel, RedrawTimesFollowTheWorldsPeriod) {
-  Params p;  // redraw_period 2 s, dt 0.1 s: every 20 ticks
-  ASSERT_EQ(p.control.obstacle_model, ObstacleModel::Redraw);
+  Params p;                                                    // redraw_period 2 s, dt 0.1 s: every 20 ticks
   ASSERT_EQ(redraw_period_ticks(p.obstacles, p.time.dt), 20);  // the world's period too
   // the world's first redraw is at its step from tick 20, not from tick 0
   EXPECT_NEAR(obstacle_motion(p, 0).redraw_in, 2.0, kEps);
@@ -1200,8 +1197,9 @@ TEST(ObstacleModel, RedrawTimesFollowTheWorldsPeriod) {
   const ObstacleMotion m = obstacle_motion(p, 7);
   EXPECT_EQ(m.v_lo, p.obstacles.dynamic_v_lo);
   EXPECT_EQ(m.v_hi, p.obstacles.dynamic_v_hi);
-  p.control.obstacle_model = ObstacleModel::Drift;
-  EXPECT_LT(obstacle_motion(p, 7).redraw_in, 0.0);
+  // never redrawn: the sensed velocity holds throughout
+  p.obstacles.redraw_period = 0.0;
+  EXPECT_TRUE(std::isinf(obstacle_motion(p, 7).redraw_in));
 }
 
 // The model against the world itself: from every tick of 40 s of 20 moving

@@ -6,23 +6,16 @@
 
 #include "roundup/common/rng.hpp"
 #include "roundup/target/escape.hpp"
+#include "roundup_test/expect.hpp"
+#include "roundup_test/samples.hpp"
 
 namespace roundup::target {
 namespace {
 
 constexpr double kEps = 1e-9;
 
-void expect_vec(const Vec2& got, double x, double y, double tol = 1e-9) {
-  EXPECT_NEAR(got.x(), x, tol) << "got (" << got.x() << ", " << got.y() << ")";
-  EXPECT_NEAR(got.y(), y, tol) << "got (" << got.x() << ", " << got.y() << ")";
-}
-
-Detection det(int id, double x, double y) {
-  Detection d;
-  d.uav_id = id;
-  d.position = Vec2(x, y);
-  return d;
-}
+using test::det;
+using test::expect_vec;
 
 SensorFrame frame_at(int index, double x, double y) {
   SensorFrame f;
@@ -144,7 +137,7 @@ TEST(EscapeTerms, FleeCommandHeadsEast) {
   p.target.heading_deg = 0.0;
   p.target.k_escape = 0.0;  // flee only
   SensorFrame f = frame_at(0, 100, 100);
-  f.heading = kPi / 2.0;    // facing north
+  f.heading = kPi / 2.0;  // facing north
   f.uavs = {det(1, 95, 100)};
   const Command c = escape_command(f, 0, p);
   EXPECT_EQ(c.uav_id, target_id(0));
@@ -240,7 +233,7 @@ TEST(SlideAlongWalls, TurnsIntoWallPartAlongTheWall) {
 TEST(EscapeTerms, PursuerBehindDoesNotPressTheTargetIntoTheWall) {
   Params p;  // wall_keep 10, wall_slide 20, wall_range 15
   p.target.escape = EscapeMode::Formation;
-  p.target.heading_deg = 0.0;  // escape east, along the wall
+  p.target.heading_deg = 0.0;             // escape east, along the wall
   SensorFrame f = frame_at(0, 100, 190);  // 10 m from the north wall
   f.heading = kPi / 2.0 - 0.3;            // nose north-north-east
   f.uavs = {det(1, 100, 185)};            // a pursuer 5 m south of it
@@ -286,13 +279,12 @@ TEST(EscapeCommand, RespectsLimitsOverRandomFrames) {
       f.tick = k;
       const int n_uavs = static_cast<int>(rng.uniform(0, 4));
       for (int u = 0; u < n_uavs; ++u) {
-        f.uavs.push_back(det(u + 1, f.position.x() + rng.uniform(-40, 40),
-                             f.position.y() + rng.uniform(-40, 40)));
+        f.uavs.push_back(det(u + 1, f.position.x() + rng.uniform(-40, 40), f.position.y() + rng.uniform(-40, 40)));
       }
       for (int j = 0; j < 3; ++j) {
         if (j == index || rng.uniform() < 0.5) continue;
-        f.targets.push_back(det(target_id(j), f.position.x() + rng.uniform(-30, 30),
-                                f.position.y() + rng.uniform(-30, 30)));
+        f.targets.push_back(
+            det(target_id(j), f.position.x() + rng.uniform(-30, 30), f.position.y() + rng.uniform(-30, 30)));
       }
       if (rng.uniform() < 0.5) {
         ObstacleDetection o;

@@ -45,24 +45,29 @@ TEST(Faults, CheckedAgainstTheScenario) {
   EXPECT_NE(check({parse_fault(Fault::Restart, "agent:1@5")}).find("not down"), std::string::npos);
   EXPECT_NE(check({parse_fault(Fault::Kill, "agent:1@5"), parse_fault(Fault::Term, "agent:1@6")}).find("already down"),
             std::string::npos);
-  EXPECT_NE(check({parse_fault(Fault::Kill, "world@5"), parse_fault(Fault::Restart, "world@6")}).find("cannot be restarted"),
-            std::string::npos);
+  EXPECT_NE(
+      check({parse_fault(Fault::Kill, "world@5"), parse_fault(Fault::Restart, "world@6")}).find("cannot be restarted"),
+      std::string::npos);
   // --stop / --cont: a stalled agent or target, continued later.
   EXPECT_EQ(check({parse_fault(Fault::Stop, "agent:3@10"), parse_fault(Fault::Cont, "agent:3@12")}), "");
   EXPECT_EQ(check({parse_fault(Fault::Stop, "target:101@10")}), "");  // never continued: the launcher does at the end
   EXPECT_EQ(check({parse_fault(Fault::Stop, "agent:3@10"), parse_fault(Fault::Kill, "agent:3@12")}), "");
   EXPECT_NE(check({parse_fault(Fault::Cont, "agent:3@12")}).find("not stopped"), std::string::npos);
-  EXPECT_NE(check({parse_fault(Fault::Stop, "agent:3@10"), parse_fault(Fault::Stop, "agent:3@11")}).find("already stopped"),
-            std::string::npos);
-  EXPECT_NE(check({parse_fault(Fault::Stop, "agent:3@10"), parse_fault(Fault::Term, "agent:3@11")}).find("--cont it first"),
-            std::string::npos);
-  EXPECT_NE(check({parse_fault(Fault::Kill, "agent:3@10"), parse_fault(Fault::Stop, "agent:3@11")}).find("already down"),
-            std::string::npos);
+  EXPECT_NE(
+      check({parse_fault(Fault::Stop, "agent:3@10"), parse_fault(Fault::Stop, "agent:3@11")}).find("already stopped"),
+      std::string::npos);
+  EXPECT_NE(
+      check({parse_fault(Fault::Stop, "agent:3@10"), parse_fault(Fault::Term, "agent:3@11")}).find("--cont it first"),
+      std::string::npos);
+  EXPECT_NE(
+      check({parse_fault(Fault::Kill, "agent:3@10"), parse_fault(Fault::Stop, "agent:3@11")}).find("already down"),
+      std::string::npos);
   EXPECT_NE(check({parse_fault(Fault::Stop, "agent:3@10"), parse_fault(Fault::Restart, "agent:3@11")}).find("not down"),
             std::string::npos);
   EXPECT_NE(check({parse_fault(Fault::Stop, "world@5")}).find("world cannot be stopped"), std::string::npos);
   // Sorted by time.
-  const auto sorted = check_faults({parse_fault(Fault::Restart, "agent:3@12"), parse_fault(Fault::Kill, "agent:3@10")}, p);
+  const auto sorted =
+      check_faults({parse_fault(Fault::Restart, "agent:3@12"), parse_fault(Fault::Kill, "agent:3@10")}, p);
   EXPECT_EQ(sorted.front().kind, Fault::Kill);
 }
 

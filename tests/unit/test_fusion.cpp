@@ -8,19 +8,14 @@
 #include <vector>
 
 #include "roundup/allocator/fusion.hpp"
+#include "roundup/common/radio.hpp"
 #include "roundup/common/rng.hpp"
+#include "roundup_test/samples.hpp"
 
 namespace roundup::allocator {
 namespace {
 
-TargetObservation obs(int id, int64_t stamp, double x, double y, double vx = 0, double vy = 0) {
-  TargetObservation o;
-  o.target_id = id;
-  o.stamp_tick = stamp;
-  o.position = Vec2(x, y);
-  o.velocity = Vec2(vx, vy);
-  return o;
-}
+using test::obs;
 
 TEST(Fusion, FreshestObservationWins) {
   FusedPicture f;
@@ -68,8 +63,8 @@ TEST(Fusion, OrderOfOffersDoesNotMatter) {
     const int observer = 1 + static_cast<int>(rng.uniform() * 5);
     const int id = 101 + static_cast<int>(rng.uniform() * 3);
     const int64_t stamp = static_cast<int64_t>(rng.uniform() * 4);  // many equal stamps
-    offers.emplace_back(observer, obs(id, stamp, rng.uniform(0, 200), rng.uniform(0, 200),
-                                      rng.uniform(-1, 1), rng.uniform(-1, 1)));
+    offers.emplace_back(
+        observer, obs(id, stamp, rng.uniform(0, 200), rng.uniform(0, 200), rng.uniform(-1, 1), rng.uniform(-1, 1)));
   }
   // Same stamp and observer but different data (a misbehaving observer).
   offers.emplace_back(1, obs(104, 9, 1, 1));
@@ -88,8 +83,7 @@ TEST(Fusion, OrderOfOffersDoesNotMatter) {
   for (const auto& t : ref.tracks()) {
     for (const auto& [o, ob] : offers) {
       if (ob.target_id != t.id) continue;
-      EXPECT_TRUE(ob.stamp_tick < t.stamp_tick ||
-                  (ob.stamp_tick == t.stamp_tick && o >= t.observer_id));
+      EXPECT_TRUE(ob.stamp_tick < t.stamp_tick || (ob.stamp_tick == t.stamp_tick && o >= t.observer_id));
     }
   }
 }
@@ -142,3 +136,23 @@ TEST(Fusion, NonFiniteObservationsAreIgnored) {
 
 }  // namespace
 }  // namespace roundup::allocator
+
+// The radio model's loss: deterministic, per link and tick, near its rate,
+// and nothing lost at 0.
+TEST(RadioLoss, DeterministicPerLinkAndNearItsRate) {
+  int lost = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    EXPECT_FALSE(roundup::link_lost(7, 1, 2, k, 0.0));
+    const bool l = roundup::link_lost(7, 1, 2, k, 0.2);
+    EXPECT_EQ(l, roundup::link_lost(7, 1, 2, k, 0.2));
+    lost += l ? 1 : 0;
+  }
+  EXPECT_NEAR(lost / static_cast<double>(n), 0.2, 0.02);
+  int differ = 0;  // the two directions of a link and another seed fail independently
+  for (int k = 0; k < 1000; ++k) {
+    differ += roundup::link_lost(7, 1, 2, k, 0.5) != roundup::link_lost(7, 2, 1, k, 0.5) ? 1 : 0;
+    differ += roundup::link_lost(7, 1, 2, k, 0.5) != roundup::link_lost(8, 1, 2, k, 0.5) ? 1 : 0;
+  }
+  EXPECT_GT(differ, 700);
+}

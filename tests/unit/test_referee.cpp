@@ -1,5 +1,5 @@
-// The referee's geometry on constructed configurations (DESIGN.md
-// "Roundup success": at least 3 pursuers within R_capture, largest angular
+// The referee's geometry on constructed configurations (docs/design.md
+// "Referee": at least 3 pursuers within R_capture, largest angular
 // gap seen from the target below 180 degrees).
 #include <gtest/gtest.h>
 
@@ -27,8 +27,7 @@ TEST(LargestAngularGap, GapAcrossMinusPiIsFound) {
   const std::vector<Vec2> pts{at_bearing(c, 170, 5), at_bearing(c, -170, 5), at_bearing(c, 0, 5)};
   EXPECT_NEAR(largest_angular_gap(c, pts), deg2rad(170), 1e-9);
   // Bearings 100 and -100: gaps 160 (across +-180) and 200.
-  EXPECT_NEAR(largest_angular_gap(c, {at_bearing(c, 100, 5), at_bearing(c, -100, 5)}), deg2rad(200),
-              1e-9);
+  EXPECT_NEAR(largest_angular_gap(c, {at_bearing(c, 100, 5), at_bearing(c, -100, 5)}), deg2rad(200), 1e-9);
 }
 
 TEST(LargestAngularGap, FewerThanTwoPointsIsFullCircle) {

@@ -8,7 +8,7 @@
 #include <chrono>
 
 #include "roundup/common/params.hpp"
-#include "roundup/common/session.hpp"
+#include "roundup/dds/session.hpp"
 #include "roundup/world/world.hpp"
 
 namespace roundup::world {
@@ -69,7 +69,9 @@ using Clock = std::chrono::steady_clock;
 TEST(StillHere, AsksAtOnceWhenLeftOutThenEveryHalfSecondUntilLiveAgain) {
   dds::StillHere s(4, 0.5);
   const Clock::time_point t0{};
-  const auto at = [&](double sec) { return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sec)); };
+  const auto at = [&](double sec) {
+    return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sec));
+  };
   EXPECT_FALSE(s.on_clock(0, {1, 2, 3, 4}, at(0)));
   EXPECT_FALSE(s.on_clock(1, {1, 2, 3, 4}, at(0.01)));
   EXPECT_EQ(s.stale_through(), -1);
@@ -84,7 +86,7 @@ TEST(StillHere, AsksAtOnceWhenLeftOutThenEveryHalfSecondUntilLiveAgain) {
   EXPECT_EQ(s.stale_through(), 5);
   EXPECT_FALSE(s.on_clock(6, {1, 2, 3, 4}, at(1.3)));  // taken back
   EXPECT_FALSE(s.asking());
-  EXPECT_EQ(s.stale_through(), 5);  // frames of tick 6 on are fresh
+  EXPECT_EQ(s.stale_through(), 5);              // frames of tick 6 on are fresh
   EXPECT_TRUE(s.on_clock(9, {1, 2}, at(1.4)));  // lost again: asks at once again
 }
 
@@ -103,13 +105,15 @@ TEST(StillHere, AProcessThatWasNeverLiveDoesNotAsk) {
 TEST(StallWatch, TellsAPassThatCameALeaseOrMoreAfterThePreviousOne) {
   dds::StallWatch w(1.5);
   const Clock::time_point t0{};
-  const auto at = [&](double sec) { return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sec)); };
+  const auto at = [&](double sec) {
+    return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sec));
+  };
   EXPECT_FALSE(w.past_lease(at(100.0)));  // the first pass has no previous one
   EXPECT_DOUBLE_EQ(w.gap_s(), 0.0);
   EXPECT_FALSE(w.past_lease(at(100.1)));
   EXPECT_FALSE(w.past_lease(at(101.5)));  // 1.4 s: a short stall (StillHere's case)
   EXPECT_NEAR(w.gap_s(), 1.4, 1e-9);
-  EXPECT_TRUE(w.past_lease(at(104.0)));   // 2.5 s: past the lease
+  EXPECT_TRUE(w.past_lease(at(104.0)));  // 2.5 s: past the lease
   EXPECT_NEAR(w.gap_s(), 2.5, 1e-9);
   EXPECT_FALSE(w.past_lease(at(104.1)));  // measured from the pass before
   EXPECT_TRUE(w.past_lease(at(105.6)));   // exactly the lease counts

@@ -1,15 +1,14 @@
 // Scenario files: defaults, the shipped scenarios, round trip, --set
 // overrides, and every kind of error naming the source and the key.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <ostream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -18,6 +17,8 @@
 #include <vector>
 
 #include "roundup/common/scenario.hpp"
+#include "roundup_test/expect.hpp"
+#include "roundup_test/files.hpp"
 
 namespace roundup {
 namespace {
@@ -103,7 +104,6 @@ void expect_same(const Params& a, const Params& b) {
   ROUNDUP_EXPECT_FIELD(control.track_clearance);
   ROUNDUP_EXPECT_FIELD(control.smoothing);
   ROUNDUP_EXPECT_FIELD(control.squeeze_width);
-  ROUNDUP_EXPECT_FIELD(control.obstacle_model);
   ROUNDUP_EXPECT_FIELD(control.velocity_unsure);
   ROUNDUP_EXPECT_FIELD(allocation.k);
   ROUNDUP_EXPECT_FIELD(allocation.r_form);
@@ -121,15 +121,7 @@ void expect_same(const Params& a, const Params& b) {
 }
 
 /// The message of the ScenarioError that `f` throws ("" if none is thrown).
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a ScenarioError";
-  return "";
-}
+std::string error_of(const std::function<void()>& f) { return test::error_of<ScenarioError>(f); }
 
 std::string parse_error(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   return error_of([&] { parse_scenario(yaml, "s.yaml", overrides); });
@@ -192,8 +184,8 @@ TEST(Scenario, DefaultsMatchTheDesign) {
 }
 
 TEST(Scenario, DoublesAcceptIntegersAndBoolsTrueFalse) {
-  const Params p = parse_scenario(
-      "arena:\n  width: 300\n  height: 250\ncontrol:\n  smoothing: true\n  k_att: 2\n", "s.yaml");
+  const Params p =
+      parse_scenario("arena:\n  width: 300\n  height: 250\ncontrol:\n  smoothing: true\n  k_att: 2\n", "s.yaml");
   EXPECT_EQ(p.arena.width, 300.0);
   EXPECT_EQ(p.arena.height, 250.0);
   EXPECT_TRUE(p.control.smoothing);
@@ -225,9 +217,8 @@ struct Shipped {
 
 std::vector<Shipped> paper_scenarios() {
   std::vector<Shipped> out;
-  const std::pair<const char*, EscapeMode> modes[] = {{"dispersed", EscapeMode::Dispersed},
-                                                      {"formation", EscapeMode::Formation},
-                                                      {"group", EscapeMode::Group}};
+  const std::pair<const char*, EscapeMode> modes[] = {
+      {"dispersed", EscapeMode::Dispersed}, {"formation", EscapeMode::Formation}, {"group", EscapeMode::Group}};
   const std::tuple<const char*, int, int> maps[] = {
       {"free", 0, 0}, {"static", 5, 0}, {"dynamic", 0, 10}, {"mixed", 5, 10}};
   for (const auto& [mode, escape] : modes) {
@@ -386,7 +377,6 @@ Params unusual_params() {
   p.runtime.tick_deadline = 2.1;
   p.runtime.peer_wait = 0.51;
   p.control.squeeze_width = 2.9999999999999996;
-  p.control.obstacle_model = ObstacleModel::Drift;
   p.control.velocity_unsure = 0.7000000000000001;
   p.runtime.startup_timeout = 31;
   p.runtime.lost_remove_after = 5.1;
@@ -413,14 +403,14 @@ TEST(Scenario, RoundTripOfDefaultsAndShippedFiles) {
 
 TEST(Scenario, ToYamlEmitsEveryFieldInSections) {
   const auto entries = yaml_entries(to_yaml(Params{}));
-  EXPECT_EQ(entries.size(), 108u);  // every field of params.hpp
+  EXPECT_EQ(entries.size(), 105u);  // every field of params.hpp
   std::set<std::string> paths;
   for (const auto& [path, value] : entries) {
     EXPECT_TRUE(paths.insert(path).second) << "twice: " << path;
   }
-  for (const char* path : {"name", "seed", "clock", "method", "uav.v_max", "obstacles.static_count",
-                           "mission.on_capture", "target.escape", "target.groups",
-                           "control.smoothing", "runtime.lost_remove_after"}) {
+  for (const char* path :
+       {"name", "seed", "clock", "method", "uav.v_max", "obstacles.static_count", "mission.on_capture", "target.escape",
+        "target.groups", "control.smoothing", "runtime.lost_remove_after"}) {
     EXPECT_EQ(paths.count(path), 1u) << path;
   }
 }
@@ -445,16 +435,15 @@ TEST(Scenario, OverrideANumber) {
 }
 
 TEST(Scenario, OverrideAnEnumAndABool) {
-  const Params p = parse_scenario(
-      "", "s.yaml", {"clock=realtime", "mission.on_capture=land", "control.smoothing=true"});
+  const Params p =
+      parse_scenario("", "s.yaml", {"clock=realtime", "mission.on_capture=land", "control.smoothing=true"});
   EXPECT_EQ(p.clock, ClockMode::Realtime);
   EXPECT_EQ(p.mission.on_capture, OnCapture::Land);
   EXPECT_TRUE(p.control.smoothing);
 }
 
 TEST(Scenario, OverrideAList) {
-  const Params p = parse_scenario("target:\n  count: 4\n", "s.yaml",
-                                  {"target.escape=group", "target.groups=[3,1]"});
+  const Params p = parse_scenario("target:\n  count: 4\n", "s.yaml", {"target.escape=group", "target.groups=[3,1]"});
   EXPECT_EQ(p.target.groups, (std::vector<int>{3, 1}));
   EXPECT_EQ(parse_scenario("", "s.yaml", {"target.groups=[]"}).target.groups, std::vector<int>{});
 }
@@ -473,132 +462,173 @@ TEST(Scenario, LaterOverridesWin) {
 TEST(Scenario, EveryPathCanBeOverridden) {
   const Params p = unusual_params();
   std::vector<std::string> overrides;
-  for (const auto& [path, value] : yaml_entries(to_yaml(p)))
-    overrides.push_back(path + "=" + value);
+  for (const auto& [path, value] : yaml_entries(to_yaml(p))) overrides.push_back(path + "=" + value);
   expect_same(parse_scenario("", "s.yaml", overrides), p);
 }
 
 // ---- errors ---------------------------------------------------------------
 
-TEST(ScenarioError, UnknownKeySuggestsTheNearestOne) {
-  EXPECT_EQ(parse_error("uav:\n  vmax: 3\n"),
-            "s.yaml: unknown key 'uav.vmax' (did you mean 'uav.v_max'?)");
-  EXPECT_EQ(parse_error("seeed: 3\n"), "s.yaml: unknown key 'seeed' (did you mean 'seed'?)");
-  EXPECT_EQ(parse_error("uavs:\n  count: 3\n"), "s.yaml: unknown key 'uavs' (did you mean 'uav'?)");
-  EXPECT_EQ(parse_error("uav:\n  escape: group\n"),
-            "s.yaml: unknown key 'uav.escape' (did you mean 'target.escape'?)");
-  EXPECT_EQ(parse_error("zzzzzzzz: 1\n"), "s.yaml: unknown key 'zzzzzzzz'");
+/// A scenario text (and --set overrides) and the one message its error must
+/// be: the source, the key and what is allowed.
+struct ParseErrorCase {
+  std::string yaml;
+  std::vector<std::string> overrides;
+  std::string message;
+};
+
+void PrintTo(const ParseErrorCase& c, std::ostream* os) {
+  *os << "yaml '" << c.yaml << "'";
+  for (const std::string& o : c.overrides) *os << " --set '" << o << "'";
 }
 
-TEST(ScenarioError, WrongType) {
-  EXPECT_EQ(parse_error("uav:\n  count: nine\n"),
-            "s.yaml: uav.count = 'nine': expected an integer");
-  EXPECT_EQ(parse_error("uav:\n  count: 2.5\n"), "s.yaml: uav.count = '2.5': expected an integer");
-  EXPECT_EQ(parse_error("uav:\n  count: \"9\"\n"), "s.yaml: uav.count = '9': expected an integer");
-  EXPECT_EQ(parse_error("uav:\n  v_max: fast\n"), "s.yaml: uav.v_max = 'fast': expected a number");
-  EXPECT_EQ(parse_error("uav:\n  v_max: [1, 2]\n"),
-            "s.yaml: uav.v_max = [1, 2]: expected a number");
-  EXPECT_EQ(parse_error("uav:\n  v_max:\n"), "s.yaml: uav.v_max = '': expected a number");
-  EXPECT_EQ(parse_error("control:\n  smoothing: yes\n"),
-            "s.yaml: control.smoothing = 'yes': expected true or false");
-  EXPECT_EQ(parse_error("target:\n  groups: 3\n"),
-            "s.yaml: target.groups = '3': expected a list of integers, e.g. [2, 1]");
-  EXPECT_EQ(parse_error("uav: 3\n"), "s.yaml: uav = '3': expected a section (keys under 'uav:')");
-  EXPECT_EQ(parse_error("- 1\n- 2\n"),
-            "s.yaml: expected keys and sections (a YAML mapping) at the top level");
+class ScenarioParseError : public ::testing::TestWithParam<ParseErrorCase> {};
+
+TEST_P(ScenarioParseError, NamesTheKey) {
+  const ParseErrorCase& c = GetParam();
+  EXPECT_EQ(parse_error(c.yaml, c.overrides), c.message);
 }
 
-TEST(ScenarioError, OutOfRange) {
-  EXPECT_EQ(parse_error("allocation:\n  k: 0\n"), "s.yaml: allocation.k = 0: must be >= 1");
-  EXPECT_EQ(parse_error("uav:\n  count: 101\n"), "s.yaml: uav.count = 101: must be in [1, 100]");
-  EXPECT_EQ(parse_error("target:\n  count: 0\n"), "s.yaml: target.count = 0: must be in [1, 100]");
-  EXPECT_EQ(parse_error("time:\n  dt: 0\n"), "s.yaml: time.dt = 0: must be in (0, 1]");
-  EXPECT_EQ(parse_error("time:\n  dt: 1.5\n"), "s.yaml: time.dt = 1.5: must be in (0, 1]");
-  EXPECT_EQ(parse_error("control:\n  track_horizon: 20\n"),
-            "s.yaml: control.track_horizon = 20: must be in (0, 10]");
-  EXPECT_EQ(parse_error("control:\n  safety_horizon: 1e9\n"),
-            "s.yaml: control.safety_horizon = 1e+09: must be in [0, 10]");
-  EXPECT_EQ(parse_error("control:\n  hover_horizon: 11\n"),
-            "s.yaml: control.hover_horizon = 11: must be in [0, 10]");
-  EXPECT_EQ(parse_error("uav:\n  v_max: -3\n"), "s.yaml: uav.v_max = -3: must be > 0");
-  EXPECT_EQ(parse_error("obstacles:\n  static_count: -1\n"),
-            "s.yaml: obstacles.static_count = -1: must be in [0, 1000]");
-  EXPECT_EQ(parse_error("obstacles:\n  dynamic_radius: 0\n"),
-            "s.yaml: obstacles.dynamic_radius = 0: must be > 0");
-  EXPECT_EQ(parse_error("seed: -1\n"), "s.yaml: seed = -1: must be >= 0");
-  EXPECT_EQ(parse_error("seed: 18446744073709551616\n"),
-            "s.yaml: seed = 18446744073709551616: must be <= 18446744073709551615");
-  EXPECT_EQ(parse_error("uav:\n  count: 99999999999\n"),
-            "s.yaml: uav.count = 99999999999: must be in [1, 100]");
-  EXPECT_EQ(parse_error("start:\n  max: 250\n"),
-            "s.yaml: start.max = 250: must be <= arena.width (200)");
-  EXPECT_EQ(parse_error("start:\n  min: 100\n  max: 100\n"),
-            "s.yaml: start.min = 100: must be < start.max (100)");
-  EXPECT_EQ(
-      parse_error("name: \"a b\"\n"),
-      "s.yaml: name = \"a b\": must be 1-100 characters: letters, digits, '.', '_', '+', '-'");
+const ParseErrorCase kUnknownKey[] = {
+    {"uav:\n  vmax: 3\n", {}, "s.yaml: unknown key 'uav.vmax' (did you mean 'uav.v_max'?)"},
+    {"seeed: 3\n", {}, "s.yaml: unknown key 'seeed' (did you mean 'seed'?)"},
+    {"uavs:\n  count: 3\n", {}, "s.yaml: unknown key 'uavs' (did you mean 'uav'?)"},
+    {"uav:\n  escape: group\n", {}, "s.yaml: unknown key 'uav.escape' (did you mean 'target.escape'?)"},
+    {"zzzzzzzz: 1\n", {}, "s.yaml: unknown key 'zzzzzzzz'"},
+    {"uav:\n  count: 3\n  count: 4\n", {}, "s.yaml: duplicate key 'uav.count'"},
+};
+INSTANTIATE_TEST_SUITE_P(UnknownKey, ScenarioParseError, ::testing::ValuesIn(kUnknownKey));
+
+// Keys that were removed (no default used them) are unknown like any other.
+TEST(ScenarioError, RemovedKeysAreUnknown) {
+  const std::pair<const char*, const char*> removed[] = {{"control", "hover_horizon"},
+                                                         {"control", "obstacle_model"},
+                                                         {"control", "obstacle_unsure"},
+                                                         {"allocation", "search_radius"},
+                                                         {"allocation", "search_rate"}};
+  for (const auto& [section, key] : removed) {
+    const std::string msg = parse_error(std::string(section) + ":\n  " + key + ": 1\n");
+    const std::string expected = std::string("s.yaml: unknown key '") + section + "." + key + "'";
+    EXPECT_EQ(msg.rfind(expected, 0), 0u) << msg;
+  }
 }
 
-TEST(ScenarioError, RadiiMustBeOrdered) {
-  EXPECT_EQ(parse_error("control:\n  r1: 10\n"),
-            "s.yaml: control.r1 = 10: must be < control.r2 (10)");
-  EXPECT_EQ(parse_error("control:\n  r2: 50\n"),
-            "s.yaml: control.r2 = 50: must be < control.r3 (40)");
-  EXPECT_NO_THROW(parse_scenario("control:\n  r1: 9.99\n", "s.yaml"));
-}
+const ParseErrorCase kWrongType[] = {
+    {"uav:\n  count: nine\n", {}, "s.yaml: uav.count = 'nine': expected an integer"},
+    {"uav:\n  count: 2.5\n", {}, "s.yaml: uav.count = '2.5': expected an integer"},
+    {"uav:\n  count: \"9\"\n", {}, "s.yaml: uav.count = '9': expected an integer"},
+    {"uav:\n  v_max: fast\n", {}, "s.yaml: uav.v_max = 'fast': expected a number"},
+    {"uav:\n  v_max: [1, 2]\n", {}, "s.yaml: uav.v_max = [1, 2]: expected a number"},
+    {"uav:\n  v_max:\n", {}, "s.yaml: uav.v_max = '': expected a number"},
+    {"control:\n  smoothing: yes\n", {}, "s.yaml: control.smoothing = 'yes': expected true or false"},
+    {"target:\n  groups: 3\n", {}, "s.yaml: target.groups = '3': expected a list of integers, e.g. [2, 1]"},
+    {"uav: 3\n", {}, "s.yaml: uav = '3': expected a section (keys under 'uav:')"},
+    {"- 1\n- 2\n", {}, "s.yaml: expected keys and sections (a YAML mapping) at the top level"},
+    {"name: x\nuav:\n  count: 3\n   v_max: 4\n", {}, "s.yaml:4:9: YAML syntax error: illegal map value"},
+};
+INSTANTIATE_TEST_SUITE_P(WrongType, ScenarioParseError, ::testing::ValuesIn(kWrongType));
 
-TEST(ScenarioError, PeerWaitMustBeShorterThanTheTickDeadline) {
-  // Survivors waiting peer_wait for a killed peer would miss the deadline.
-  EXPECT_EQ(parse_error("runtime:\n  tick_deadline: 0.4\n"),
-            "s.yaml: runtime.peer_wait = 0.5: must be < runtime.tick_deadline (0.4)");
-  EXPECT_EQ(parse_error("runtime:\n  peer_wait: 2\n"),
-            "s.yaml: runtime.peer_wait = 2: must be < runtime.tick_deadline (2)");
-  EXPECT_NO_THROW(parse_scenario("runtime:\n  tick_deadline: 0.4\n  peer_wait: 0.2\n", "s.yaml"));
-}
+const ParseErrorCase kBadEnum[] = {
+    {"clock: fast\n", {}, "s.yaml: clock = 'fast': expected one of lockstep, realtime"},
+    {"method: bidding\n", {}, "s.yaml: method = 'bidding': expected one of hungarian, greedy, auction"},
+    {"target:\n  escape: scatter\n",
+     {},
+     "s.yaml: target.escape = 'scatter': expected one of dispersed, formation, group"},
+    {"mission:\n  on_capture: keep\n", {}, "s.yaml: mission.on_capture = 'keep': expected one of hold, land"},
+};
+INSTANTIATE_TEST_SUITE_P(BadEnum, ScenarioParseError, ::testing::ValuesIn(kBadEnum));
 
-TEST(ScenarioError, SearchCellMustNotGiveTooManyCells) {
-  EXPECT_EQ(parse_error("allocation:\n  search_cell: 1\n"),
-            "s.yaml: allocation.search_cell = 1: gives 40000 cells over the 200 x 200 m arena, at most 10000 "
-            "(use a larger cell)");
-  EXPECT_NO_THROW(parse_scenario("allocation:\n  search_cell: 2\n", "s.yaml"));
-  EXPECT_NO_THROW(parse_scenario("allocation:\n  search_cell: 0\n", "s.yaml"));  // the ring
-}
+const ParseErrorCase kOutOfRange[] = {
+    {"allocation:\n  k: 0\n", {}, "s.yaml: allocation.k = 0: must be >= 1"},
+    {"uav:\n  count: 101\n", {}, "s.yaml: uav.count = 101: must be in [1, 100]"},
+    {"target:\n  count: 0\n", {}, "s.yaml: target.count = 0: must be in [1, 100]"},
+    {"time:\n  dt: 0\n", {}, "s.yaml: time.dt = 0: must be in (0, 1]"},
+    {"time:\n  dt: 1.5\n", {}, "s.yaml: time.dt = 1.5: must be in (0, 1]"},
+    {"control:\n  track_horizon: 20\n", {}, "s.yaml: control.track_horizon = 20: must be in (0, 10]"},
+    {"control:\n  safety_horizon: 1e9\n", {}, "s.yaml: control.safety_horizon = 1e+09: must be in [0, 10]"},
+    {"uav:\n  v_max: -3\n", {}, "s.yaml: uav.v_max = -3: must be > 0"},
+    {"obstacles:\n  static_count: -1\n", {}, "s.yaml: obstacles.static_count = -1: must be in [0, 1000]"},
+    {"obstacles:\n  dynamic_radius: 0\n", {}, "s.yaml: obstacles.dynamic_radius = 0: must be > 0"},
+    {"seed: -1\n", {}, "s.yaml: seed = -1: must be >= 0"},
+    {"seed: 18446744073709551616\n", {}, "s.yaml: seed = 18446744073709551616: must be <= 18446744073709551615"},
+    {"uav:\n  count: 99999999999\n", {}, "s.yaml: uav.count = 99999999999: must be in [1, 100]"},
+    {"start:\n  max: 250\n", {}, "s.yaml: start.max = 250: must be <= arena.width (200)"},
+    {"start:\n  min: 100\n  max: 100\n", {}, "s.yaml: start.min = 100: must be < start.max (100)"},
+    {"name: \"a b\"\n", {}, "s.yaml: name = \"a b\": must be 1-100 characters: letters, digits, '.', '_', '+', '-'"},
+    // Non-finite numbers.
+    {"time:\n  dt: .nan\n", {}, "s.yaml: time.dt = '.nan': must be a finite number"},
+    {"uav:\n  v_max: .inf\n", {}, "s.yaml: uav.v_max = '.inf': must be a finite number"},
+    {"target:\n  heading_deg: -.Inf\n", {}, "s.yaml: target.heading_deg = '-.Inf': must be a finite number"},
+    {"uav:\n  v_max: 1e999\n", {}, "s.yaml: uav.v_max = '1e999': must be a finite number"},
+};
+INSTANTIATE_TEST_SUITE_P(OutOfRange, ScenarioParseError, ::testing::ValuesIn(kOutOfRange));
 
-TEST(ScenarioError, GroupSizesMustSumToTheTargetCount) {
-  EXPECT_EQ(parse_error("target:\n  escape: group\n  groups: [2, 2]\n"),
-            "s.yaml: target.groups = [2, 2]: sizes sum to 4, must sum to target.count (3)");
-  EXPECT_EQ(parse_error("target:\n  escape: group\n  groups: [3, 0]\n"),
-            "s.yaml: target.groups = [3, 0]: every sub-group size must be >= 1");
-  EXPECT_EQ(parse_error("target:\n  escape: group\n  groups: [3]\n"),
-            "s.yaml: target.groups = [3]: group escape needs at least 2 sub-groups");
-  EXPECT_EQ(parse_error("target:\n  escape: group\n  count: 1\n"),
-            "s.yaml: target.escape = group: needs target.count >= 2 (is 1)");
-  // The sizes only matter for group escape.
-  EXPECT_NO_THROW(parse_scenario("target:\n  escape: dispersed\n  groups: [2, 2]\n", "s.yaml"));
-  // A group file whose count is overridden needs its groups overridden too.
-  const std::string group = "target:\n  escape: group\n  groups: [2, 1]\n";
-  EXPECT_EQ(parse_error(group, {"target.count=4"}),
-            "--set target.count=4: target.groups = [2, 1]: sizes sum to 3, must sum to "
-            "target.count (4)");
-  EXPECT_NO_THROW(parse_scenario(group, "s.yaml", {"target.count=4", "target.groups=[2,2]"}));
-}
+// Values that must keep an order with another key.
+const ParseErrorCase kOrdering[] = {
+    {"control:\n  r1: 10\n", {}, "s.yaml: control.r1 = 10: must be < control.r2 (10)"},
+    {"control:\n  r2: 50\n", {}, "s.yaml: control.r2 = 50: must be < control.r3 (40)"},
+    // Survivors waiting peer_wait for a killed peer would miss the deadline.
+    {"runtime:\n  tick_deadline: 0.4\n", {}, "s.yaml: runtime.peer_wait = 0.5: must be < runtime.tick_deadline (0.4)"},
+    {"runtime:\n  peer_wait: 2\n", {}, "s.yaml: runtime.peer_wait = 2: must be < runtime.tick_deadline (2)"},
+    {"allocation:\n  search_cell: 1\n",
+     {},
+     "s.yaml: allocation.search_cell = 1: gives 40000 cells over the 200 x 200 m arena, at most 10000 "
+     "(use a larger cell)"},
+    {"target:\n  escape: group\n  groups: [2, 2]\n",
+     {},
+     "s.yaml: target.groups = [2, 2]: sizes sum to 4, must sum to target.count (3)"},
+    {"target:\n  escape: group\n  groups: [3, 0]\n",
+     {},
+     "s.yaml: target.groups = [3, 0]: every sub-group size must be >= 1"},
+    {"target:\n  escape: group\n  groups: [3]\n",
+     {},
+     "s.yaml: target.groups = [3]: group escape needs at least 2 sub-groups"},
+    {"target:\n  escape: group\n  count: 1\n", {}, "s.yaml: target.escape = group: needs target.count >= 2 (is 1)"},
+    // A group file whose count is overridden needs its groups overridden too.
+    {"target:\n  escape: group\n  groups: [2, 1]\n",
+     {"target.count=4"},
+     "--set target.count=4: target.groups = [2, 1]: sizes sum to 3, must sum to target.count (4)"},
+};
+INSTANTIATE_TEST_SUITE_P(Ordering, ScenarioParseError, ::testing::ValuesIn(kOrdering));
 
-TEST(ScenarioError, BadEnum) {
-  EXPECT_EQ(parse_error("clock: fast\n"),
-            "s.yaml: clock = 'fast': expected one of lockstep, realtime");
-  EXPECT_EQ(parse_error("method: bidding\n"),
-            "s.yaml: method = 'bidding': expected one of hungarian, greedy, auction");
-  EXPECT_EQ(parse_error("target:\n  escape: scatter\n"),
-            "s.yaml: target.escape = 'scatter': expected one of dispersed, formation, group");
-  EXPECT_EQ(parse_error("mission:\n  on_capture: keep\n"),
-            "s.yaml: mission.on_capture = 'keep': expected one of hold, land");
-}
+const ParseErrorCase kBadSet[] = {
+    {"", {"uav.vmax=3"}, "--set uav.vmax=3: unknown key 'uav.vmax' (did you mean 'uav.v_max'?)"},
+    {"", {"uav.v_max=abc"}, "--set uav.v_max=abc: uav.v_max = 'abc': expected a number"},
+    {"", {"allocation.k=0"}, "--set allocation.k=0: allocation.k = 0: must be >= 1"},
+    {"", {"uav.v_max"}, "--set uav.v_max: expected key=value"},
+    {"", {"clock=fast"}, "--set clock=fast: clock = 'fast': expected one of lockstep, realtime"},
+};
+INSTANTIATE_TEST_SUITE_P(BadSet, ScenarioParseError, ::testing::ValuesIn(kBadSet));
+
+/// A scenario text (and overrides) next to a limit above that still parses.
+struct AcceptedCase {
+  std::string yaml;
+  std::vector<std::string> overrides;
+};
+
+void PrintTo(const AcceptedCase& c, std::ostream* os) { PrintTo(ParseErrorCase{c.yaml, c.overrides, ""}, os); }
+
+class ScenarioAccepted : public ::testing::TestWithParam<AcceptedCase> {};
+
+TEST_P(ScenarioAccepted, Parses) { EXPECT_NO_THROW(parse_scenario(GetParam().yaml, "s.yaml", GetParam().overrides)); }
+
+const AcceptedCase kAccepted[] = {
+    {"control:\n  r1: 9.99\n", {}},
+    {"runtime:\n  tick_deadline: 0.4\n  peer_wait: 0.2\n", {}},
+    {"allocation:\n  search_cell: 2\n", {}},
+    {"allocation:\n  search_cell: 0\n", {}},  // no search
+    // The sizes only matter for group escape.
+    {"target:\n  escape: dispersed\n  groups: [2, 2]\n", {}},
+    {"target:\n  escape: group\n  groups: [2, 1]\n", {"target.count=4", "target.groups=[2,2]"}},
+    {"uav:\n  count: 30\n", {}},
+};
+INSTANTIATE_TEST_SUITE_P(NearTheLimits, ScenarioAccepted, ::testing::ValuesIn(kAccepted));
 
 TEST(ScenarioError, SyntaxErrorGivesLineAndColumn) {
-  EXPECT_EQ(parse_error("name: x\nuav:\n  count: 3\n   v_max: 4\n"),
-            "s.yaml:4:9: YAML syntax error: illegal map value");
+  // The exact message of a block-style error is in kWrongType; a flow one names the line.
   const std::string flow = parse_error("name: x\nuav: {count: 3\ntime: 4\n");
   EXPECT_EQ(flow.rfind("s.yaml:3:", 0), 0u) << flow;
+  const std::string syntax = parse_error("", {"target.groups=[2,"});
+  EXPECT_EQ(syntax.rfind("--set target.groups=[2,: YAML syntax error", 0), 0u) << syntax;
 }
 
 TEST(ScenarioError, MissingFile) {
@@ -607,68 +637,32 @@ TEST(ScenarioError, MissingFile) {
 }
 
 TEST(ScenarioError, DirectoryIsNotAFile) {
-  EXPECT_EQ(error_of([] { load_scenario(kDir); }),
-            "cannot read scenario file '" + kDir + "': Is a directory");
+  EXPECT_EQ(error_of([] { load_scenario(kDir); }), "cannot read scenario file '" + kDir + "': Is a directory");
 }
 
 TEST(ScenarioError, ErrorsInAFileNameThePath) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("roundup_scen_" + std::to_string(::getpid()) + ".yaml"))
-                               .string();
-  {
-    std::ofstream out(path);
-    out << "uav:\n  vmax: 3\n";
-  }
-  const std::string msg = error_of([&] { load_scenario(path); });
-  std::remove(path.c_str());
-  EXPECT_EQ(msg, path + ": unknown key 'uav.vmax' (did you mean 'uav.v_max'?)");
+  const test::TempDir dir("scen", "unit");
+  const std::string path = (dir.path() / "s.yaml").string();
+  test::write_file(path, "uav:\n  vmax: 3\n");
+  EXPECT_EQ(error_of([&] { load_scenario(path); }), path + ": unknown key 'uav.vmax' (did you mean 'uav.v_max'?)");
 }
 
-TEST(ScenarioError, NonFiniteNumbers) {
-  EXPECT_EQ(parse_error("time:\n  dt: .nan\n"),
-            "s.yaml: time.dt = '.nan': must be a finite number");
-  EXPECT_EQ(parse_error("uav:\n  v_max: .inf\n"),
-            "s.yaml: uav.v_max = '.inf': must be a finite number");
-  EXPECT_EQ(parse_error("target:\n  heading_deg: -.Inf\n"),
-            "s.yaml: target.heading_deg = '-.Inf': must be a finite number");
-  EXPECT_EQ(parse_error("uav:\n  v_max: 1e999\n"),
-            "s.yaml: uav.v_max = '1e999': must be a finite number");
+TEST(ScenarioError, NonFiniteInCode) {
   Params p;
   p.control.k_att = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(error_of([&] { validate(p, "code"); }),
-            "code: control.k_att = nan: must be a finite number");
-}
-
-TEST(ScenarioError, SetWithUnknownPathOrBadValue) {
-  EXPECT_EQ(parse_error("", {"uav.vmax=3"}),
-            "--set uav.vmax=3: unknown key 'uav.vmax' (did you mean 'uav.v_max'?)");
-  EXPECT_EQ(parse_error("", {"uav.v_max=abc"}),
-            "--set uav.v_max=abc: uav.v_max = 'abc': expected a number");
-  EXPECT_EQ(parse_error("", {"allocation.k=0"}),
-            "--set allocation.k=0: allocation.k = 0: must be >= 1");
-  EXPECT_EQ(parse_error("", {"uav.v_max"}), "--set uav.v_max: expected key=value");
-  EXPECT_EQ(parse_error("", {"clock=fast"}),
-            "--set clock=fast: clock = 'fast': expected one of lockstep, realtime");
-  const std::string syntax = parse_error("", {"target.groups=[2,"});
-  EXPECT_EQ(syntax.rfind("--set target.groups=[2,: YAML syntax error", 0), 0u) << syntax;
+  EXPECT_EQ(error_of([&] { validate(p, "code"); }), "code: control.k_att = nan: must be a finite number");
 }
 
 TEST(ScenarioError, TooManyBodiesForTheStartSquare) {
   const std::string msg = parse_error("uav:\n  count: 100\n");
   EXPECT_EQ(msg.rfind("s.yaml: too crowded", 0), 0u) << msg;
   for (const char* part :
-       {"100 mission UAVs (uav.count)", "3 targets (target.count)",
-        "5 static (obstacles.static_count)", "10 dynamic obstacles (obstacles.dynamic_count)",
-        "start.clearance 5", "[20, 180]^2 (12800 m^2)"}) {
+       {"100 mission UAVs (uav.count)", "3 targets (target.count)", "5 static (obstacles.static_count)",
+        "10 dynamic obstacles (obstacles.dynamic_count)", "start.clearance 5", "[20, 180]^2 (12800 m^2)"}) {
     EXPECT_NE(msg.find(part), std::string::npos) << part << " not in: " << msg;
   }
   const std::string from_set = parse_error("", {"uav.count=100"});
   EXPECT_EQ(from_set.rfind("--set uav.count=100: too crowded", 0), 0u) << from_set;
-  EXPECT_NO_THROW(parse_scenario("uav:\n  count: 30\n", "s.yaml"));
-}
-
-TEST(ScenarioError, DuplicateKey) {
-  EXPECT_EQ(parse_error("uav:\n  count: 3\n  count: 4\n"), "s.yaml: duplicate key 'uav.count'");
 }
 
 TEST(ScenarioError, ValidateNamesTheSource) {

@@ -7,7 +7,7 @@
 
 #include "base64.hpp"
 #include "roundup.h"
-#include "roundup/common/dds_convert.hpp"
+#include "roundup/dds/convert.hpp"
 #include "roundupTypeObject.h"
 #include "tap.hpp"
 #include "tools.hpp"
@@ -69,9 +69,8 @@ TEST(SampleJson, StateHasTheIdlFieldNames) {
   s.alive(true);
   s.assigned_target(-1);
   const auto j = sample_to_json(dds::TopicKind::State, &s);
-  EXPECT_EQ(j.dump(),
-            R"({"alive":true,"assigned_target":-1,"heading":0.5,"position":{"x":1.5,"y":-2.25},"role":1,)"
-            R"("speed":3.0,"tick":42,"uav_id":7})");
+  EXPECT_EQ(j.dump(), R"({"alive":true,"assigned_target":-1,"heading":0.5,"position":{"x":1.5,"y":-2.25},"role":1,)"
+                      R"("speed":3.0,"tick":42,"uav_id":7})");
   EXPECT_EQ(sample_uav_id(dds::TopicKind::State, &s), 7);
 }
 

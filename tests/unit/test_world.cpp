@@ -45,8 +45,7 @@ std::map<int, Command> hover(const World& w) {
 std::map<int, Command> cruise(const World& w) {
   std::map<int, Command> cmds;
   for (int id : w.live_ids())
-    cmds[id] =
-        is_target_id(id) ? Command{id, w.tick(), 3.0, -0.1} : Command{id, w.tick(), 5.0, 0.2};
+    cmds[id] = is_target_id(id) ? Command{id, w.tick(), 3.0, -0.1} : Command{id, w.tick(), 5.0, 0.2};
   return cmds;
 }
 
@@ -69,9 +68,7 @@ std::vector<Event> events_of(const std::vector<Event>& all, const std::string& k
 
 int count_of(const std::string& text, const std::string& needle) {
   int n = 0;
-  for (std::size_t pos = text.find(needle); pos != std::string::npos;
-       pos = text.find(needle, pos + needle.size()))
-    ++n;
+  for (std::size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + needle.size())) ++n;
   return n;
 }
 
@@ -100,8 +97,7 @@ bool well_formed_xml(const std::string& s, std::string& why) {
     if (tag[0] == '?') {
     } else if (tag[0] == '/') {
       const std::string name = tag.substr(1);
-      if (stack.empty() || stack.back() != name)
-        return why = "closing </" + name + "> does not match", false;
+      if (stack.empty() || stack.back() != name) return why = "closing </" + name + "> does not match", false;
       stack.pop_back();
     } else if (tag.back() != '/') {
       stack.push_back(tag.substr(0, tag.find_first_of(" \t\n")));
@@ -314,8 +310,7 @@ TEST(Placement, TargetStartsMatchTheEscapeMode) {
     // Three targets: a triangle with formation_spacing sides.
     for (int a = 101; a <= 103; ++a)
       for (int b = a + 1; b <= 103; ++b)
-        EXPECT_NEAR((f.body(a).position - f.body(b).position).norm(), p.target.formation_spacing,
-                    1e-9);
+        EXPECT_NEAR((f.body(a).position - f.body(b).position).norm(), p.target.formation_spacing, 1e-9);
 
     p.target.escape = EscapeMode::Group;  // default sub-groups {2, 1}
     EXPECT_EQ(clusters(World(p), p.allocation.r_form), (std::vector<int>{0, 0, 2}));
@@ -347,11 +342,9 @@ TEST(Placement, FailureNamesWhatDidNotFit) {
     FAIL() << "placement of 400 UAVs should fail";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
-    EXPECT_NE(
-        what.find(
-            "cannot place 400 mission UAVs with clearance 5 m in [20,180]^2 among 15 obstacles, each start "
-            "also clear of the dynamic obstacles' next 3 s (start.dynamic_lead)"),
-        std::string::npos)
+    EXPECT_NE(what.find("cannot place 400 mission UAVs with clearance 5 m in [20,180]^2 among 15 obstacles, each start "
+                        "also clear of the dynamic obstacles' next 3 s (start.dynamic_lead)"),
+              std::string::npos)
         << what;
   }
   Params q;
@@ -705,7 +698,7 @@ TEST(Referee, StaleAndSaturatedCommandsAreCounted) {
   std::map<int, Command> cmds;
   cmds[1] = Command{1, w.tick(), 50.0, 0.0};  // saturated to v_max
   w.step(cmds);
-  w.step({});  // uav 1 holds its (saturated) command
+  w.step({});                                                             // uav 1 holds its (saturated) command
   EXPECT_NEAR((w.body(1).position - w.body(1).start).norm(), 2.0, 1e-9);  // 2 ticks at 10 m/s
   const json j = json::parse(w.summary_json());
   const auto& ids = j["per_uav"]["id"];
@@ -790,22 +783,18 @@ TEST(Outputs, SummaryHasEveryKey) {
   w.set_extra("compute_per_tick", R"({"p50": 0.1, "p99": 0.3})");
   w.set_extra("note", "not json");
   const json j = json::parse(w.summary_json());
-  for (const char* k :
-       {"scenario", "seed", "method", "clock", "success", "outcome", "reason", "time_to_roundup",
-        "ticks", "sim_time", "capture_time", "collisions", "min_clearance", "per_uav",
-        "switches_total", "path_length_mean", "claim_agreement", "uavs_lost"})
+  for (const char* k : {"scenario", "seed", "method", "clock", "success", "outcome", "reason", "time_to_roundup",
+                        "ticks", "sim_time", "capture_time", "collisions", "min_clearance", "per_uav", "switches_total",
+                        "path_length_mean", "claim_agreement", "uavs_lost"})
     EXPECT_TRUE(j.contains(k)) << k;
   for (const char* k : {"total", "uav_uav", "uav_target", "uav_obstacle", "target_obstacle"})
     EXPECT_TRUE(j["collisions"].contains(k)) << k;
-  for (const char* k : {"uav_uav", "uav_target", "uav_obstacle"})
-    EXPECT_TRUE(j["min_clearance"].contains(k)) << k;
-  for (const char* k :
-       {"path_length", "smoothness", "switches", "stale_commands", "saturated_commands"}) {
+  for (const char* k : {"uav_uav", "uav_target", "uav_obstacle"}) EXPECT_TRUE(j["min_clearance"].contains(k)) << k;
+  for (const char* k : {"path_length", "smoothness", "switches", "stale_commands", "saturated_commands"}) {
     ASSERT_TRUE(j["per_uav"].contains(k)) << k;
     EXPECT_EQ(j["per_uav"][k].size(), 12u) << k;
   }
-  for (const char* k : {"rate", "ticks_checked", "ticks_agreed"})
-    EXPECT_TRUE(j["claim_agreement"].contains(k)) << k;
+  for (const char* k : {"rate", "ticks_checked", "ticks_agreed"}) EXPECT_TRUE(j["claim_agreement"].contains(k)) << k;
   EXPECT_EQ(j["scenario"], "unit");
   EXPECT_EQ(j["method"], "hungarian");
   EXPECT_EQ(j["clock"], "lockstep");
@@ -819,8 +808,7 @@ TEST(Outputs, SummaryHasEveryKey) {
 
 TEST(Outputs, WriteOutputsWritesTheFilesAndAWellFormedFigure) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("roundup-test-world-" + std::to_string(::getpid())) / "run";
+  const fs::path dir = fs::temp_directory_path() / ("roundup-test-world-" + std::to_string(::getpid())) / "run";
   fs::remove_all(dir.parent_path());
   Params p;
   p.name = "unit <&> figure";
@@ -828,14 +816,12 @@ TEST(Outputs, WriteOutputsWritesTheFilesAndAWellFormedFigure) {
   World w(p);
   while (!w.finished()) {
     for (const Body& b : w.bodies())
-      if (b.role == Role::Mission)
-        w.record_claim(claim(b.id, w.tick(), 1, 101 + b.id % 3, b.id % 3, b.id / 3));
+      if (b.role == Role::Mission) w.record_claim(claim(b.id, w.tick(), 1, 101 + b.id % 3, b.id % 3, b.id / 3));
     w.step(cruise(w));
   }
   w.mark_lost(4, "test");
   w.write_outputs(dir.string());
-  for (const char* f :
-       {"summary.json", "trajectories.csv", "events.ndjson", "trajectories.svg", "obstacles.csv"})
+  for (const char* f : {"summary.json", "trajectories.csv", "events.ndjson", "trajectories.svg", "obstacles.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
 
   {
@@ -856,8 +842,7 @@ TEST(Outputs, WriteOutputsWritesTheFilesAndAWellFormedFigure) {
   std::size_t events = 0;
   while (std::getline(nd, line)) {
     const json e = json::parse(line);
-    EXPECT_TRUE(e.contains("tick") && e.contains("time") && e.contains("kind") &&
-                e.contains("uav_id"));
+    EXPECT_TRUE(e.contains("tick") && e.contains("time") && e.contains("kind") && e.contains("uav_id"));
     ++events;
   }
   EXPECT_GT(events, 0u);

@@ -271,7 +271,7 @@ SensorFrame AgentCore::filter_own_position(const SensorFrame& raw) {
 
 AgentCore::Hearing AgentCore::hear(const DecisionInput& in, int& out_of_range) const {
   const bool limited = p_.uav.comm_range > 0 || p_.uav.comm_loss > 0;
-  Hearing h{id_, &in.live_ids, limited, {}};
+  Hearing h{id_, &in.live_ids, limited, {}, {}};
   for (const auto& p : in.peer_perceptions) {
     if (p.uav_id == id_ || !h.live(p.uav_id)) continue;
     if (p_.uav.comm_range > 0 && (p.position - in.frame.position).norm() > p_.uav.comm_range) {
@@ -282,6 +282,7 @@ AgentCore::Hearing AgentCore::hear(const DecisionInput& in, int& out_of_range) c
     if (link_lost(p_.seed, p.uav_id, id_, p.tick, p_.uav.comm_loss)) continue;
     h.heard.insert(p.uav_id);
   }
+  h.radio = h.heard;
   return h;
 }
 
@@ -289,12 +290,18 @@ bool AgentCore::Hearing::live(int id) const { return std::binary_search(live_ids
 
 bool AgentCore::Hearing::hears(int id) const { return !limited ? (id != self && live(id)) : heard.count(id) > 0; }
 
+bool AgentCore::Hearing::hears_directly(int id) const {
+  return !limited ? (id != self && live(id)) : radio.count(id) > 0;
+}
+
 void AgentCore::relay(DecisionInput& in, Hearing& h) {
   // Only the peers it hears count: one hop per tick (docs/design.md "Fusion").
   auto& peers = in.peer_perceptions;
   peers.erase(std::remove_if(peers.begin(), peers.end(), [&](const Perception& p) { return !h.heard.count(p.uav_id); }),
               peers.end());
-  for (const auto& p : peers) relay_.hear(p, p.relayed_uavs, p.relayed_tracks);
+  for (const auto& p : peers) relay_.hear(p);
+  for (const auto& b : in.peer_bids)
+    if (h.radio.count(b.uav_id)) relay_.hear(b);
   relay_.age(in.frame.tick, in.live_ids);
   // A pursuer it knows of only through others joins as its own perception of
   // that older tick: position, heading and claim in short, no targets.
@@ -354,8 +361,16 @@ AgentCore::Heard AgentCore::gather(const DecisionInput& in, const Hearing& h,
         c.allocation_digest != own_previous_claim_->allocation_digest)
       out.digest_disagreements.push_back(c.uav_id);
   }
+  // Bids over the radio; of a pursuer known only through others, the slot
+  // its last bid holds (its prices reach here inside the bids heard).
   for (const auto& b : in.peer_bids)
-    if (b.uav_id != id_ && h.hears(b.uav_id)) heard.bids.push_back(b);
+    if (b.uav_id != id_ && h.hears_directly(b.uav_id)) heard.bids.push_back(b);
+  if (h.limited) {
+    for (const auto& r : relay_.bids())
+      if (!h.radio.count(r.uav_id) && h.hears(r.uav_id))
+        heard.bids.push_back(Bid{r.uav_id, r.tick, r.layout, 0, r.cluster_key, r.slot, r.price, {}});
+    std::sort(heard.bids.begin(), heard.bids.end(), [](const Bid& a, const Bid& b) { return a.uav_id < b.uav_id; });
+  }
   for (const Perception* p : perceptions) {
     auto it = previous_target.find(p->uav_id);
     heard.pursuers.push_back(PursuerState{p->uav_id, p->position, it == previous_target.end() ? -1 : it->second});
@@ -524,6 +539,7 @@ DecisionOutput AgentCore::step(const DecisionInput& raw_in) {
   if (hearing.limited) {
     out.perception.relayed_uavs = relay_.uavs();
     out.perception.relayed_tracks = relay_.tracks();
+    out.perception.relayed_bids = relay_.bids();
   }
   own_previous_ = out.perception;
   own_previous_claim_ = out.claim;

@@ -857,6 +857,31 @@ TEST(Relay, AChainAgreesOnTheAllocation) {
   EXPECT_TRUE(all.out[1].perception.relayed_tracks.empty());
 }
 
+// Method auction on the same chain: bids cross only the radio links, the
+// holders of the far ends' slots arrive through the relay, the prices inside
+// the bids; within a few dozen ticks the four hold four distinct slots.
+TEST(Relay, AnAuctionChainSettlesOnDistinctSlots) {
+  Params p = params(4, 1, Method::Auction);
+  p.uav.comm_range = 50.0;
+  MiniSwarm s(p, {Vec2(30, 100), Vec2(75, 100), Vec2(120, 100), Vec2(165, 100)}, {{101, Vec2(180, 130)}});
+  s.sensing_range = 40.0;
+  int settled_at = -1;
+  for (int k = 0; k < 80 && settled_at < 0; ++k) {
+    s.step();
+    std::set<int> slots;
+    for (int id : s.ids)
+      if (s.out[id].claim.target_id == 101 && s.out[id].claim.slot >= 0) slots.insert(s.out[id].claim.slot);
+    if (slots.size() == 4u) settled_at = k;
+  }
+  ASSERT_GE(settled_at, 0) << "the chain's auction never held four distinct slots";
+  RecordProperty("relay_auction_settled_at_tick", settled_at);
+  // 1 knows 4's holding only through 2 and 3.
+  const auto& relayed = s.out[1].perception.relayed_bids;
+  const auto far = std::find_if(relayed.begin(), relayed.end(), [](const RelayedBid& b) { return b.uav_id == 4; });
+  ASSERT_NE(far, relayed.end());
+  EXPECT_EQ(far->hops, 2);
+}
+
 // Nine auction bidders on the lockstep bus, three still targets: the
 // auction settles conflict-free, every target gets k = 3, and the cost is
 // within n * epsilon (+ the release margin, costs drift as they fly) of the

@@ -235,7 +235,10 @@ def case_equivalence():
                              ("group-mixed-seed3-auction", "group-mixed.yaml", ["--seed", "3", "--method", "auction"]),
                              # range- and loss-limited radio with relay: both apply it in the decision core
                              ("dispersed-mixed-range50-loss", "dispersed-mixed.yaml",
-                              ["--set", "uav.comm_range=50", "--set", "uav.comm_loss=0.2"])):
+                              ["--set", "uav.comm_range=50", "--set", "uav.comm_loss=0.2"]),
+                             # the auction's bids over the radio, their holders relayed
+                             ("group-mixed-range50-auction", "group-mixed.yaml",
+                              ["--set", "uav.comm_range=50", "--method", "auction"])):
         sim_out = h.run_sim(f"equiv-{tag}-sim", h.scenario(scen), extra)
         run = h.Launch(f"equiv-{tag}-launch", h.scenario(scen), d, extra).start().finish(0, 1)
         size = check_same_run(run, sim_out)

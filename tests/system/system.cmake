@@ -31,7 +31,7 @@ roundup_system_test(bench 120)        # --bench: bench.json, the --sched policy 
 roundup_system_test(default 180)      # dispersed-mixed.yaml (9 vs 3, obstacles), claim agreement
 roundup_system_test(realtime 120)     # realtime clock, time_scale 4
 roundup_system_test(lone_pursuer 120) # one mission UAV, both clocks: no Fast DDS abort
-roundup_system_test(equivalence 300)  # roundup-sim == roundup-launch (smoke, formation-free seed 2, group-mixed seed 3 auction)
+roundup_system_test(equivalence 300)  # roundup-sim == roundup-launch (smoke, formation-free seed 2, group-mixed seed 3 auction, range and loss, range with auction)
 roundup_system_test(bad_input 120)    # exit 2, the key named, nothing spawned
 roundup_system_test(greedy 180)       # --method greedy over DDS
 roundup_system_test(ctrl_c 120)       # SIGINT during a realtime run

@@ -74,6 +74,37 @@ TEST(RelayTable, AtMostOneEntryPerPursuerAndTargetNeverItself) {
   for (const auto& u : t.uavs()) EXPECT_NE(u.uav_id, 1);
 }
 
+// Method auction: a bid heard is hop 0, one passed on in a perception one hop
+// farther; newest tick wins and old ones age out as the other entries do.
+TEST(RelayTable, BidsNewestWinsOneHopFartherAndAgeOut) {
+  RelayTable t(1, 10);
+  Bid b;
+  b.uav_id = 2;
+  b.tick = 4;
+  b.layout = 77;
+  b.cluster_key = 101;
+  b.slot = 2;
+  b.price = 3.5;
+  t.hear(b);
+  Perception p = perception(2, 5);
+  p.relayed_bids.push_back(RelayedBid{3, 3, 1, 77, 101, 0, 1.0});
+  p.relayed_bids.push_back(RelayedBid{2, 2, 0, 77, 101, 1, 9.0});  // older than the bid heard
+  p.relayed_bids.push_back(RelayedBid{1, 4, 1, 77, 101, 1, 9.0});  // itself: never kept
+  t.hear(p);
+  auto bids = t.bids();
+  ASSERT_EQ(bids.size(), 2u);
+  EXPECT_EQ(bids[0].uav_id, 2);
+  EXPECT_EQ(bids[0].slot, 2);
+  EXPECT_EQ(bids[0].hops, 0);
+  EXPECT_EQ(bids[1].uav_id, 3);
+  EXPECT_EQ(bids[1].hops, 2);
+  EXPECT_DOUBLE_EQ(bids[1].price, 1.0);
+  t.age(14, {1, 2, 3, 101});  // oldest kept: tick 4
+  bids = t.bids();
+  ASSERT_EQ(bids.size(), 1u);
+  EXPECT_EQ(bids[0].uav_id, 2);
+}
+
 // A chain 1-2-3-4 and, apart, 5-6. At tick k every UAV hears its neighbours'
 // perceptions of k-1 with the tables they published then.
 TEST(RelayTable, SplitGraphOneHopPerTick) {
@@ -87,7 +118,10 @@ TEST(RelayTable, SplitGraphOneHopPerTick) {
       for (int n : links.at(id)) {
         std::vector<TargetObservation> seen;
         if (n == 4) seen.push_back({101, k - 1, Vec2(1, 1), Vec2(0, 0)});  // only 4 sees the target
-        table.hear(perception(n, k - 1, seen), published.at(n).uavs(), published.at(n).tracks());
+        Perception p = perception(n, k - 1, seen);
+        p.relayed_uavs = published.at(n).uavs();
+        p.relayed_tracks = published.at(n).tracks();
+        table.hear(p);
       }
       table.age(k, live);
     }

@@ -200,8 +200,10 @@ TEST(Validate, PerceptionRelayed) {
   pe.position = Vec2(50, 50);
   pe.relayed_uavs.push_back(RelayedUav{2, 90, 1, Vec2(20, 20), 0.5, {}});
   pe.relayed_tracks.push_back(RelayedTrack{2, TargetObservation{102, 40, Vec2(10, 10), Vec2(1, 1)}});
+  pe.relayed_bids.push_back(RelayedBid{3, 95, 1, 77, 101, 2, 4.5});
   const RelayedUav u = pe.relayed_uavs[0];
   const RelayedTrack t = pe.relayed_tracks[0];
+  const RelayedBid bid = pe.relayed_bids[0];
   const auto judge = [&](const Perception& b) { return validate(b, e); };
   expect_verdicts<Perception>(
       pe,
@@ -219,6 +221,13 @@ TEST(Validate, PerceptionRelayed) {
            Reject::FutureTick},
           {"track position inf", [](Perception& b) { b.relayed_tracks[0].observation.position = Vec2(kInf, 0); },
            Reject::NotFinite},
+          {"a bid's price nan", [](Perception& b) { b.relayed_bids[0].price = kNan; }, Reject::NotFinite},
+          {"a bid from the future", [](Perception& b) { b.relayed_bids[0].tick = 101; }, Reject::FutureTick},
+          {"a bid on a pursuer's id as cluster", [](Perception& b) { b.relayed_bids[0].cluster_key = 2; },
+           Reject::WrongRole},
+          {"a bid's slot out of range", [](Perception& b) { b.relayed_bids[0].slot = 300; }, Reject::OutOfRange},
+          {"a bid by an unknown pursuer", [](Perception& b) { b.relayed_bids[0].uav_id = 77; }, Reject::UnknownId},
+          {"more bids than the run has", [&](Perception& b) { b.relayed_bids.assign(10, bid); }, Reject::Oversized},
       },
       judge);
 }

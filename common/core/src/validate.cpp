@@ -167,6 +167,16 @@ Reject relayed(const Perception& p, const Edge& e) {
     ROUNDUP_CHECK(is_finite(t.observation.velocity), Reject::NotFinite);
     if (Reject r = position(t.observation.position, e); r != Reject::Ok) return r;
   }
+  ROUNDUP_CHECK(p.relayed_bids.size() <= static_cast<std::size_t>(e.mission_count), Reject::Oversized);
+  for (const auto& b : p.relayed_bids) {
+    if (Reject r = id_role(b.uav_id, Role::Mission, e); r != Reject::Ok) return r;
+    ROUNDUP_CHECK(b.tick <= p.tick, Reject::FutureTick);
+    ROUNDUP_CHECK(b.hops >= 0 && b.hops <= e.mission_count, Reject::OutOfRange);
+    ROUNDUP_CHECK(is_finite(b.price), Reject::NotFinite);
+    if (b.cluster_key != -1)
+      if (Reject r = id_role(b.cluster_key, Role::Target, e); r != Reject::Ok) return r;
+    ROUNDUP_CHECK(b.slot >= -1 && b.slot < 256, Reject::OutOfRange);
+  }
   return Reject::Ok;
 }
 

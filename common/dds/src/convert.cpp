@@ -67,6 +67,18 @@ msg::RelayedUav relayed(const RelayedUav& u) {
   return m;
 }
 
+msg::RelayedBid relayed(const RelayedBid& b) {
+  msg::RelayedBid m;
+  m.uav_id(static_cast<uint16_t>(b.uav_id));
+  m.tick(b.tick);
+  m.hops(static_cast<uint16_t>(b.hops));
+  m.layout(b.layout);
+  m.cluster(b.cluster_key);
+  m.slot(b.slot);
+  m.price(b.price);
+  return m;
+}
+
 }  // namespace
 
 msg::SensorFrame to_msg(const SensorFrame& f) {
@@ -132,6 +144,7 @@ msg::Perception to_msg(const Perception& p) {
     r.observation(observation(t.observation));
     m.relayed_tracks().push_back(r);
   }
+  for (const auto& b : p.relayed_bids) m.relayed_bids().push_back(relayed(b));
   return m;
 }
 
@@ -149,6 +162,8 @@ Perception from_msg(const msg::Perception& m) {
   }
   for (const auto& t : m.relayed_tracks())
     p.relayed_tracks.push_back(RelayedTrack{t.source(), observation(t.observation())});
+  for (const auto& b : m.relayed_bids())
+    p.relayed_bids.push_back(RelayedBid{b.uav_id(), b.tick(), b.hops(), b.layout(), b.cluster(), b.slot(), b.price()});
   const msg::ClaimSummary& mc = m.claim();
   // A writer whose Perception type has no `claim` yet (an older recording,
   // another vendor's tool) leaves every field at zero: that is no claim, not

@@ -74,9 +74,12 @@ class AgentCore {
     int self;
     const std::vector<int>* live_ids;  ///< sorted
     bool limited;                      ///< comm_range > 0 or comm_loss > 0
-    std::set<int> heard;               ///< when limited
+    std::set<int> heard;               ///< when limited: over the radio or through others
+    std::set<int> radio;               ///< when limited: over the radio this tick
     bool live(int id) const;
     bool hears(int id) const;
+    /// Heard over the radio this tick (not only through others).
+    bool hears_directly(int id) const;
   };
   /// What it heard of the pursuers for this tick's allocation.
   struct Heard {
@@ -87,8 +90,8 @@ class AgentCore {
 
   Hearing hear(const DecisionInput& in, int& out_of_range) const;
   /// Relay: keeps only the peers it hears, updates the relay table from
-  /// them, and adds the pursuers it knows of only through others (as heard)
-  /// and the relayed tracks (to the picture).
+  /// them, and adds the pursuers it knows of only through others (as heard),
+  /// the relayed tracks (to the picture) and their bids (method auction).
   void relay(DecisionInput& in, Hearing& h);
   /// Step 1: offers the perceptions to the picture (and the coverage map);
   /// returns them, ascending id.

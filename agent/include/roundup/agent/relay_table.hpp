@@ -21,13 +21,17 @@ class RelayTable {
 
   /// A perception heard directly (hop 0), with what its sender relayed (one
   /// hop farther from here than from it).
-  void hear(const Perception& p, const std::vector<RelayedUav>& uavs, const std::vector<RelayedTrack>& tracks);
+  void hear(const Perception& p);
+  /// Method auction: a bid heard directly (hop 0).
+  void hear(const Bid& b);
   /// Newest tick wins; at equal ticks the fewer hops (the same perception,
   /// so only the hop count can differ).
   void offer(const RelayedUav& u);
   /// Newest stamp wins; at equal stamps the lower source id, so the result
   /// does not depend on the order of the offers.
   void offer(const RelayedTrack& t);
+  /// Newest tick wins; at equal ticks the fewer hops.
+  void offer(const RelayedBid& b);
   /// Drops entries older than the bound at tick `now`, and those of ids not
   /// in `live_ids` (sorted).
   void age(int64_t now, const std::vector<int>& live_ids);
@@ -36,12 +40,14 @@ class RelayTable {
   /// per pursuer and per target.
   std::vector<RelayedUav> uavs() const;
   std::vector<RelayedTrack> tracks() const;
+  std::vector<RelayedBid> bids() const;
 
  private:
   int self_;
   int64_t max_age_ticks_;
   std::map<int, RelayedUav> uavs_;
   std::map<int, RelayedTrack> tracks_;  ///< by target id
+  std::map<int, RelayedBid> bids_;
 };
 
 }  // namespace roundup::agent

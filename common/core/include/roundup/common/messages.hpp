@@ -99,6 +99,19 @@ struct RelayedTrack {
   TargetObservation observation;
 };
 
+/// Method auction: the slot a pursuer held by its own bid of `tick`, passed
+/// on `hops` radio hops (its prices cross the graph by the max-consensus of
+/// the bids themselves, so only the holding needs relaying).
+struct RelayedBid {
+  int uav_id = 0;
+  int64_t tick = 0;
+  int hops = 0;
+  uint64_t layout = 0;
+  int cluster_key = -1;
+  int slot = -1;
+  double price = 0;
+};
+
 /// What one mission UAV perceives itself at a tick (not its fused picture),
 /// with its claim of that tick in short, and (range- or loss-limited radio
 /// only, else empty) what it knows of the other pursuers and the targets.
@@ -111,6 +124,7 @@ struct Perception {
   ClaimSummary claim;
   std::vector<RelayedUav> relayed_uavs;      ///< ascending id, at most one per pursuer
   std::vector<RelayedTrack> relayed_tracks;  ///< ascending target id, at most one per target
+  std::vector<RelayedBid> relayed_bids;      ///< method auction: ascending id, at most one per pursuer
 };
 
 /// One mission UAV's allocation at a tick.

@@ -156,3 +156,18 @@ TEST(RadioLoss, DeterministicPerLinkAndNearItsRate) {
   }
   EXPECT_GT(differ, 700);
 }
+
+// The radio graph's components: a chain links through its middle, a pair
+// apart is its own component, the order is by smallest id whatever the input
+// order, and range 0 links everybody.
+TEST(RadioComponents, ChainsLinkPairsApartStaySeparate) {
+  const std::vector<std::pair<int, roundup::Vec2>> uavs{{6, {300, 0}}, {3, {90, 0}}, {1, {0, 0}},
+                                                        {5, {260, 0}}, {2, {45, 0}}, {4, {135, 0}}};
+  const auto c = roundup::radio_components(uavs, 50.0);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0], (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(c[1], (std::vector<int>{5, 6}));
+  EXPECT_EQ(roundup::radio_components(uavs, 0.0).size(), 1u);
+  EXPECT_EQ(roundup::radio_components(uavs, 10.0).size(), 6u);
+  EXPECT_TRUE(roundup::radio_components({}, 50.0).empty());
+}

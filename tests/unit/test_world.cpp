@@ -14,6 +14,7 @@
 
 #include "roundup/world/report.hpp"
 #include "roundup/world/world.hpp"
+#include "world_impl.hpp"
 
 namespace roundup::world {
 namespace {
@@ -770,6 +771,46 @@ TEST(Claims, AgreementAndSwitchesAreCounted) {
   j = json::parse(w.summary_json());
   EXPECT_EQ(j["claim_agreement"]["ticks_checked"], 4);
   EXPECT_EQ(j["claim_agreement"]["ticks_agreed"], 2);
+}
+
+// Per radio component: a swarm split into {1, 2} and {3} agrees when each
+// part agrees within itself, though their digests differ; a tick on which
+// the graph changes starts the clock until every part agrees again.
+TEST(Claims, AgreementPerRadioComponentAndTimeToAgreeAgain) {
+  using detail::ClaimRec;
+  const detail::Components split{{1, 2}, {3}}, whole{{1, 2, 3}};
+  detail::ClaimsByTick claims;
+  const auto rec = [](uint64_t digest, int cluster, int slot) {
+    ClaimRec c;
+    c.digest = digest;
+    c.cluster = cluster;
+    c.slot = slot;
+    return c;
+  };
+  claims[0] = {{1, rec(7, 101, 0)}, {2, rec(7, 101, 1)}, {3, rec(9, 102, 0)}};  // split, each part agrees
+  claims[1] = {{1, rec(7, 101, 0)}, {2, rec(7, 101, 1)}, {3, rec(9, 102, 0)}};  // joined: digests differ
+  claims[2] = {{1, rec(8, 101, 0)}, {2, rec(8, 101, 0)}, {3, rec(8, 102, 0)}};  // one slot twice
+  claims[3] = {{1, rec(8, 101, 0)}, {2, rec(8, 101, 1)}, {3, rec(8, 102, 0)}};  // agreed again
+  claims[4] = {{1, rec(8, 101, 0)}, {2, rec(8, 101, 1)}};                       // incomplete: not checked
+  const std::map<int64_t, bool> complete{{0, true}, {1, true}, {2, true}, {3, true}, {4, false}};
+  const std::map<int64_t, detail::Components> graph{{0, split}, {1, whole}, {2, whole}, {3, whole}, {4, split}};
+  const auto pc = detail::component_agreement(claims, complete, graph);
+  EXPECT_EQ(pc.ticks_checked, 4);
+  EXPECT_EQ(pc.ticks_agreed, 2);  // ticks 0 and 3
+  EXPECT_EQ(pc.components_max, 2);
+  EXPECT_EQ(pc.components_sum, 5);
+  EXPECT_EQ(pc.graph_changes, 1);  // tick 1 (tick 4 is not checked)
+  EXPECT_EQ(pc.reagree_ticks_max, 2);
+  EXPECT_EQ(pc.not_reagreed, 0);
+  // A change after which no tick agrees stays open.
+  claims[5] = {{1, rec(8, 101, 0)}, {2, rec(5, 101, 1)}, {3, rec(8, 102, 0)}};
+  auto complete2 = complete;
+  complete2[5] = true;
+  auto graph2 = graph;
+  graph2[5] = split;
+  const auto open = detail::component_agreement(claims, complete2, graph2);
+  EXPECT_EQ(open.graph_changes, 2);
+  EXPECT_EQ(open.not_reagreed, 1);
 }
 
 // --- outputs --------------------------------------------------------------------------

@@ -132,12 +132,59 @@ std::vector<ClaimAgreement::Change> changes_of(const std::map<int, int64_t>& los
   return out;
 }
 
+/// Whether every radio component agrees within itself at one complete tick:
+/// one allocation digest among its members, no slot claimed twice among them.
+bool components_agree(const std::map<int, ClaimRec>& by_uav, const Components& groups) {
+  for (const auto& members : groups) {
+    Slots slots;
+    const auto first = by_uav.find(members.front());
+    if (first == by_uav.end()) return false;
+    for (int id : members) {
+      const auto c = by_uav.find(id);
+      if (c == by_uav.end() || c->second.digest != first->second.digest) return false;
+      if (c->second.cluster >= 0 && c->second.slot >= 0 && !slots.insert({c->second.cluster, c->second.slot}).second)
+        return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
+
+ClaimAgreement::PerComponent component_agreement(const ClaimsByTick& claims, const std::map<int64_t, bool>& complete,
+                                                 const std::map<int64_t, Components>& radio_groups) {
+  ClaimAgreement::PerComponent pc;
+  const Components* previous = nullptr;
+  std::vector<int64_t> pending;  // change ticks not agreed since
+  for (const auto& [tick, groups] : radio_groups) {
+    const auto done = complete.find(tick);
+    if (done == complete.end() || !done->second || groups.empty()) continue;
+    ++pc.ticks_checked;
+    pc.components_sum += static_cast<int64_t>(groups.size());
+    pc.components_max = std::max(pc.components_max, static_cast<int>(groups.size()));
+    if (previous && *previous != groups) {
+      ++pc.graph_changes;
+      pending.push_back(tick);
+    }
+    previous = &groups;
+    if (!components_agree(claims.at(tick), groups)) continue;
+    ++pc.ticks_agreed;
+    for (int64_t t0 : pending) {
+      pc.reagree_ticks_sum += tick - t0;
+      pc.reagree_ticks_max = std::max(pc.reagree_ticks_max, tick - t0);
+    }
+    pending.clear();
+  }
+  pc.not_reagreed = static_cast<int64_t>(pending.size());
+  return pc;
+}
 
 ClaimAgreement claim_agreement(const ClaimsByTick& claims, int64_t claims_received, const std::vector<Body>& bodies,
                                const std::map<int, int64_t>& lost_tick, const std::map<int64_t, uint64_t>& truth_groups,
-                               const std::map<int64_t, int>& truth_mode, int period_ticks) {
+                               const std::map<int64_t, int>& truth_mode, int period_ticks,
+                               const std::map<int64_t, Components>& radio_groups) {
   ClaimAgreement ag;
+  std::map<int64_t, bool> complete_at;  // tick -> every expected UAV claimed
   ag.claims_received = claims_received;
   std::map<int64_t, bool> agreed_at;   // tick -> agreed, in the true mode
   std::map<int64_t, Slots> contested;  // tick -> slots claimed twice or more
@@ -147,6 +194,7 @@ ClaimAgreement claim_agreement(const ClaimsByTick& claims, int64_t claims_receiv
     if (expected.empty()) continue;
     bool complete = true;
     for (int id : expected) complete = complete && by_uav.count(id) > 0;
+    complete_at[tick] = complete;
     if (!complete) continue;
     Slots twice;
     agreed_at[tick] = check_tick(ag, by_uav, expected, truth_mode, tick, twice);
@@ -154,6 +202,7 @@ ClaimAgreement claim_agreement(const ClaimsByTick& claims, int64_t claims_receiv
   }
   count_conflicts(ag, claims, contested);
   ag.changes = changes_of(lost_tick, truth_groups, agreed_at, period_ticks);
+  ag.per_component = component_agreement(claims, complete_at, radio_groups);
   return ag;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "roundup/allocator/allocation.hpp"
+#include "roundup/common/radio.hpp"
 #include "world_impl.hpp"
 
 namespace roundup::world {
@@ -84,6 +85,11 @@ void World::score_allocation() {
     const auto groups = allocator::cluster_targets(ts, p_.allocation.r_form);
     im.truth_groups[tick_] = clusters_digest(groups, ts);
     im.truth_mode[tick_] = static_cast<int>(allocator::classify(groups));
+  }
+  if (p_.uav.comm_range > 0) {
+    std::vector<std::pair<int, Vec2>> at;
+    for (const auto& pu : ps) at.emplace_back(pu.id, pu.position);
+    im.radio_groups[tick_] = radio_components(std::move(at), p_.uav.comm_range);
   }
   const auto claims_it = im.claims.find(tick_);
   if (claims_it == im.claims.end() || ps.empty() || ts.empty()) return;

@@ -27,7 +27,7 @@ RunRecord World::run_record() const {
   r.min_clearance_uav_obstacle = im.min_uav_obstacle;
   for (const auto& [id, st] : im.stats) r.uavs.push_back(st);
   r.agreement = detail::claim_agreement(im.claims, im.claims_received, bodies_, im.lost_tick, im.truth_groups,
-                                        im.truth_mode, p_.allocation.period_ticks);
+                                        im.truth_mode, p_.allocation.period_ticks, im.radio_groups);
   r.oracle = im.oracle;
   for (const auto& [id, n] : im.auction_bids) r.auction_bids += n;
 

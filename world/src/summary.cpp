@@ -110,6 +110,29 @@ void add_uav_counters(json& j, const RunRecord& r) {
   j["smoothness_mean"] = mission_count ? json(r6(mission_turning / mission_count)) : json(nullptr);
 }
 
+// Range-limited radio: agreement within each component of the radio graph,
+// and how long the components took to agree again after the graph changed.
+void add_component_agreement(json& j, const RunRecord& r) {
+  const ClaimAgreement::PerComponent& c = r.agreement.per_component;
+  const auto ratio = [](int64_t a, int64_t b) {
+    return b ? json(r6(static_cast<double>(a) / static_cast<double>(b))) : json(nullptr);
+  };
+  const int64_t reagreed = c.graph_changes - c.not_reagreed;
+  j["per_component"] = {
+      {"rate", ratio(c.ticks_agreed, c.ticks_checked)},
+      {"ticks_checked", c.ticks_checked},
+      {"ticks_agreed", c.ticks_agreed},
+      {"components_mean", ratio(c.components_sum, c.ticks_checked)},
+      {"components_max", c.components_max},
+      {"graph_changes", c.graph_changes},
+      {"reagree_time_mean",
+       reagreed ? json(r6(static_cast<double>(c.reagree_ticks_sum) * r.params.time.dt / static_cast<double>(reagreed)))
+                : json(nullptr)},
+      {"reagree_time_max",
+       reagreed ? json(r6(static_cast<double>(c.reagree_ticks_max) * r.params.time.dt)) : json(nullptr)},
+      {"not_reagreed", c.not_reagreed}};
+}
+
 void add_claim_agreement(json& j, const RunRecord& r) {
   const ClaimAgreement& a = r.agreement;
   j["claim_agreement"] = {
@@ -134,6 +157,7 @@ void add_claim_agreement(json& j, const RunRecord& r) {
                          {"periods_to_agree", c.periods >= 0 ? json(c.periods) : json(nullptr)}});
     j["claim_agreement"]["changes"] = changes;
   }
+  if (r.params.uav.comm_range > 0) add_component_agreement(j["claim_agreement"], r);
 }
 
 void add_oracle(json& j, const RunRecord& r) {

@@ -60,11 +60,20 @@ struct ClaimRec {
 
 using ClaimsByTick = std::map<int64_t, std::map<int, ClaimRec>>;  ///< tick -> uav -> claim
 
+using Components = std::vector<std::vector<int>>;  ///< of the radio graph, each ascending
+
+/// Agreement per radio component over the complete ticks (tick -> every
+/// expected UAV claimed), the changes of the graph, and the ticks until
+/// every component agreed within itself again after each (claims.cpp).
+ClaimAgreement::PerComponent component_agreement(const ClaimsByTick& claims, const std::map<int64_t, bool>& complete,
+                                                 const std::map<int64_t, Components>& radio_groups);
+
 /// Claim agreement over the whole run (claims.cpp): the mission UAVs
 /// expected at tick t are those not lost before it.
 ClaimAgreement claim_agreement(const ClaimsByTick& claims, int64_t claims_received, const std::vector<Body>& bodies,
                                const std::map<int, int64_t>& lost_tick, const std::map<int64_t, uint64_t>& truth_groups,
-                               const std::map<int64_t, int>& truth_mode, int period_ticks);
+                               const std::map<int64_t, int>& truth_mode, int period_ticks,
+                               const std::map<int64_t, Components>& radio_groups = {});
 
 }  // namespace roundup::world::detail
 
@@ -107,7 +116,9 @@ struct World::Impl {
   // Ground truth per tick, for the oracle and the re-agreement metric.
   std::map<int64_t, uint64_t> truth_groups;  ///< tick -> digest of the true clusters
   std::map<int64_t, int> truth_mode;         ///< tick -> true escape mode
-  std::map<int, int> oracle_previous;        ///< uav -> target of its previous scored claim
+  /// tick -> components of the true radio graph (uav.comm_range > 0 only)
+  std::map<int64_t, std::vector<std::vector<int>>> radio_groups;
+  std::map<int, int> oracle_previous;  ///< uav -> target of its previous scored claim
   OracleRecord oracle;
   std::vector<CaptureMark> captures;
   std::map<int, std::vector<Vec2>> obstacle_tracks;

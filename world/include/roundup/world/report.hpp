@@ -73,6 +73,20 @@ struct ClaimAgreement {
     int64_t periods = -1;
   };
   std::vector<Change> changes;
+  /// Range-limited radio (uav.comm_range > 0) only: agreement within each
+  /// connected component of the true radio graph, which the whole-swarm
+  /// measure above cannot reach once the graph splits.
+  struct PerComponent {
+    int64_t ticks_checked = 0;  ///< complete ticks with a radio graph
+    int64_t ticks_agreed = 0;   ///< every component one digest and no slot claimed twice within it
+    int64_t components_sum = 0;
+    int components_max = 0;
+    int64_t graph_changes = 0;      ///< checked ticks whose components differ from the previous one's
+    int64_t not_reagreed = 0;       ///< changes after which no checked tick agreed before the run ended
+    int64_t reagree_ticks_sum = 0;  ///< over the changes that agreed again
+    int64_t reagree_ticks_max = 0;
+  };
+  PerComponent per_component;
 };
 
 /// The oracle (docs/design.md "Oracle"): each period the world solves the

@@ -70,23 +70,59 @@ json to_json(const m::State& s) {
       {"heading", s.heading()}, {"speed", s.speed()}, {"alive", s.alive()}, {"assigned_target", s.assigned_target()}};
 }
 
+json observation(const m::TargetObservation& t) {
+  return {{"target_id", t.target_id()},
+          {"stamp_tick", t.stamp_tick()},
+          {"position", vec(t.position())},
+          {"velocity", vec(t.velocity())}};
+}
+
+json claim_summary(const m::ClaimSummary& c) {
+  return {{"version", c.version()},
+          {"input_digest", c.input_digest()},
+          {"allocation_digest", c.allocation_digest()},
+          {"target_id", c.target_id()},
+          {"cluster", c.cluster()},
+          {"slot", c.slot()},
+          {"cost", c.cost()}};
+}
+
+// What a perception relays (range- or loss-limited radio; empty otherwise).
+json relay_lists(const m::Perception& p) {
+  json uavs = json::array(), tracks = json::array(), bids = json::array();
+  for (const auto& u : p.relayed_uavs())
+    uavs.push_back({{"uav_id", u.uav_id()},
+                    {"tick", u.tick()},
+                    {"hops", u.hops()},
+                    {"position", vec(u.position())},
+                    {"heading", u.heading()},
+                    {"claim", claim_summary(u.claim())}});
+  for (const auto& t : p.relayed_tracks())
+    tracks.push_back({{"source", t.source()}, {"observation", observation(t.observation())}});
+  for (const auto& b : p.relayed_bids())
+    bids.push_back({{"uav_id", b.uav_id()},
+                    {"tick", b.tick()},
+                    {"hops", b.hops()},
+                    {"layout", b.layout()},
+                    {"cluster", b.cluster()},
+                    {"slot", b.slot()},
+                    {"price", b.price()}});
+  return {{"uavs", uavs}, {"tracks", tracks}, {"bids", bids}};
+}
+
 json to_json(const m::Perception& p) {
   json targets = json::array();
-  for (const auto& t : p.targets())
-    targets.push_back({{"target_id", t.target_id()},
-                       {"stamp_tick", t.stamp_tick()},
-                       {"position", vec(t.position())},
-                       {"velocity", vec(t.velocity())}});
-  const auto& c = p.claim();
-  const json claim = {{"version", c.version()},
-                      {"input_digest", c.input_digest()},
-                      {"allocation_digest", c.allocation_digest()},
-                      {"target_id", c.target_id()},
-                      {"cluster", c.cluster()},
-                      {"slot", c.slot()},
-                      {"cost", c.cost()}};
-  return {{"uav_id", p.uav_id()},   {"tick", p.tick()},   {"position", vec(p.position())},
-          {"heading", p.heading()}, {"targets", targets}, {"claim", claim}};
+  for (const auto& t : p.targets()) targets.push_back(observation(t));
+  const json relay = relay_lists(p);
+  return {{"uav_id", p.uav_id()},
+          {"tick", p.tick()},
+          {"position", vec(p.position())},
+          {"heading", p.heading()},
+          {"targets", targets},
+          {"claim", claim_summary(p.claim())},
+          {"relayed_uavs", relay.at("uavs")},
+          {"relayed_tracks", relay.at("tracks")},
+          {"relayed_bids", relay.at("bids")}};
 }
 
 json to_json(const m::Claim& c) {

@@ -101,6 +101,40 @@ TEST(Cdr, ASerializedSampleDeserializesToTheSameSample) {
   EXPECT_EQ(sample_to_json(dds::TopicKind::Claim, &back), sample_to_json(dds::TopicKind::Claim, &c));
 }
 
+// The relay lists survive the wire (to_msg, CDR, from_msg) and the tools
+// print them.
+TEST(Cdr, APerceptionCarriesItsRelayLists) {
+  registerroundupTypes();
+  Perception p;
+  p.uav_id = 4;
+  p.tick = 120;
+  p.relayed_uavs.push_back(RelayedUav{2, 118, 1, Vec2(20, 30), 0.5, ClaimSummary{3, 1, 2, 101, 101, 1, 9.5}});
+  p.relayed_tracks.push_back(RelayedTrack{2, TargetObservation{101, 117, Vec2(70, 80), Vec2(1, 0)}});
+  p.relayed_bids.push_back(RelayedBid{3, 117, 2, 0xabcdefULL, 101, 2, 4.25});
+  const msg::Perception m = dds::to_msg(p);
+  fdds::TypeSupport ts = dds::make_type_support(dds::TopicKind::Perception);
+  const std::vector<uint8_t> bytes = serialize(ts, &m);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), payload.data);
+  payload.length = static_cast<uint32_t>(bytes.size());
+  msg::Perception back_msg;
+  ASSERT_TRUE(ts->deserialize(&payload, &back_msg));
+  const Perception back = dds::from_msg(back_msg);
+  ASSERT_EQ(back.relayed_uavs.size(), 1u);
+  EXPECT_EQ(back.relayed_uavs[0].hops, 1);
+  EXPECT_EQ(back.relayed_uavs[0].claim.slot, 1);
+  ASSERT_EQ(back.relayed_tracks.size(), 1u);
+  EXPECT_EQ(back.relayed_tracks[0].observation.stamp_tick, 117);
+  ASSERT_EQ(back.relayed_bids.size(), 1u);
+  EXPECT_EQ(back.relayed_bids[0].layout, 0xabcdefULL);
+  EXPECT_EQ(back.relayed_bids[0].price, 4.25);
+  const auto j = sample_to_json(dds::TopicKind::Perception, &back_msg);
+  EXPECT_EQ(j["relayed_uavs"][0]["hops"], 1);
+  EXPECT_EQ(j["relayed_tracks"][0]["source"], 2);
+  EXPECT_EQ(j["relayed_bids"][0]["slot"], 2);
+  EXPECT_EQ(j["relayed_bids"][0]["price"], 4.25);
+}
+
 // The claim in short that rides on a perception (how agents hear each
 // other's claims) survives the wire: to_msg, CDR, from_msg, and the JSON
 // the tools print names its fields.

@@ -11,7 +11,7 @@
 
 namespace roundup::launch {
 
-SimResult run_in_process(const Params& p, const std::string& out_dir) {
+SimResult run_in_process(const Params& p, const std::string& out_dir, const SimTap& tap) {
   const auto t0 = std::chrono::steady_clock::now();
   world::World w(p);
   std::map<int, agent::AgentCore> agents;
@@ -39,6 +39,9 @@ SimResult run_in_process(const Params& p, const std::string& out_dir) {
       const agent::DecisionOutput out = agents.at(f.uav_id).step(in);
       next_perceptions[f.uav_id] = out.perception;
       if (out.has_bid) next_bids[f.uav_id] = out.bid;
+      if (tap.perception) tap.perception(out.perception);
+      if (tap.claim) tap.claim(out.claim);
+      if (tap.bid && out.has_bid) tap.bid(out.bid);
       w.record_claim(out.claim);
       cmds[f.uav_id] = out.command;
     }

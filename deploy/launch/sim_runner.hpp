@@ -4,8 +4,10 @@
 // frame of tick k and every live peer's perception and claim of tick k-1.
 #pragma once
 
+#include <functional>
 #include <string>
 
+#include "roundup/common/messages.hpp"
 #include "roundup/common/params.hpp"
 
 namespace roundup::launch {
@@ -18,7 +20,15 @@ struct SimResult {
   std::string summary_json;
 };
 
+/// What the mission UAVs publish at each tick, as they publish it (for the
+/// message-size benchmark); any member may be empty.
+struct SimTap {
+  std::function<void(const Perception&)> perception;
+  std::function<void(const Claim&)> claim;
+  std::function<void(const Bid&)> bid;
+};
+
 /// Runs the mission; writes the output folder when out_dir is not empty.
-SimResult run_in_process(const Params& p, const std::string& out_dir);
+SimResult run_in_process(const Params& p, const std::string& out_dir, const SimTap& tap = {});
 
 }  // namespace roundup::launch

@@ -90,8 +90,8 @@ int main(int argc, char** argv) {
     };
     tap.bid = [&](const roundup::Bid& m) { bid.add(cdr_size<roundup::msg::BidPubSubType>(roundup::dds::to_msg(m))); };
     const auto r = roundup::launch::run_in_process(p, "", tap);
-    std::printf("%s: %d v %d, %ld ticks, %s\n", argv[1], p.uav.count,
-                p.target.count, r.ticks, r.success ? "succeeded" : "failed");
+    std::printf("%s: %d v %d, %ld ticks, %s\n", argv[1], p.uav.count, p.target.count, r.ticks,
+                r.success ? "succeeded" : "failed");
     for (const auto& s : sets) std::printf("  set %s\n", s.c_str());
     print("perception", perception, r.ticks);
     print("claim", claim, r.ticks);

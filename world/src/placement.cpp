@@ -186,24 +186,19 @@ std::vector<Vec2> place_targets(Rng& rng, const Params& p, const std::vector<Obs
 std::vector<Body> bodies_at(Rng& rng, const Params& p, const std::vector<Vec2>& mission,
                             const std::vector<Vec2>& targets) {
   std::vector<Body> bodies;
-  for (int i = 0; i < p.uav.count; ++i) {
+  const auto add = [&](int id, Role role, const Vec2& start, double radius) {
     Body b;
-    b.id = mission_id(i);
-    b.role = Role::Mission;
-    b.position = b.start = mission[static_cast<std::size_t>(i)];
+    b.id = id;
+    b.role = role;
+    b.position = b.start = start;
     b.heading = rng.uniform(-kPi, kPi);
-    b.radius = p.uav.radius;
+    b.radius = radius;
     bodies.push_back(b);
-  }
-  for (int j = 0; j < p.target.count; ++j) {
-    Body b;
-    b.id = target_id(j);
-    b.role = Role::Target;
-    b.position = b.start = targets[static_cast<std::size_t>(j)];
-    b.heading = rng.uniform(-kPi, kPi);
-    b.radius = p.target.radius;
-    bodies.push_back(b);
-  }
+  };
+  for (int i = 0; i < p.uav.count; ++i)
+    add(mission_id(i), Role::Mission, mission[static_cast<std::size_t>(i)], p.uav.radius);
+  for (int j = 0; j < p.target.count; ++j)
+    add(target_id(j), Role::Target, targets[static_cast<std::size_t>(j)], p.target.radius);
   return bodies;
 }
 

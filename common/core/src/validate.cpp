@@ -87,6 +87,15 @@ Reject id_role(int id, Role want, const Edge& e) {
   return Reject::Ok;
 }
 
+// A slot named by its cluster key (a target id, -1 = none) and its index
+// (-1 = none; the IDL bounds the roster, and so the slots, at 256).
+Reject slot_ref(int cluster, int slot, const Edge& e) {
+  if (cluster != -1)
+    if (Reject r = id_role(cluster, Role::Target, e); r != Reject::Ok) return r;
+  ROUNDUP_CHECK(slot >= -1 && slot < 256, Reject::OutOfRange);
+  return Reject::Ok;
+}
+
 }  // namespace
 
 Reject validate(const Command& c, const Edge& e) {
@@ -102,18 +111,14 @@ Reject validate(const Claim& c, const Edge& e) {
   ROUNDUP_CHECK(is_finite(c.cost) && is_finite(c.slot_position), Reject::NotFinite);
   if (c.target_id != -1)
     if (Reject r = id_role(c.target_id, Role::Target, e); r != Reject::Ok) return r;
-  if (c.cluster != -1)
-    if (Reject r = id_role(c.cluster, Role::Target, e); r != Reject::Ok) return r;
-  ROUNDUP_CHECK(c.slot >= -1 && c.slot < 256, Reject::OutOfRange);  // the IDL bounds the roster at 256
+  if (Reject r = slot_ref(c.cluster, c.slot, e); r != Reject::Ok) return r;
   ROUNDUP_CHECK(c.escape_mode <= 2, Reject::OutOfRange);
   if (c.slot >= 0)
     if (Reject r = position(c.slot_position, e); r != Reject::Ok) return r;
   ROUNDUP_CHECK(c.candidates.size() <= 256, Reject::Oversized);
   for (const auto& k : c.candidates) {
     ROUNDUP_CHECK(is_finite(k.cost), Reject::NotFinite);
-    if (k.cluster != -1)
-      if (Reject r = id_role(k.cluster, Role::Target, e); r != Reject::Ok) return r;
-    ROUNDUP_CHECK(k.slot >= -1 && k.slot < 256, Reject::OutOfRange);
+    if (Reject r = slot_ref(k.cluster, k.slot, e); r != Reject::Ok) return r;
   }
   return tick_window(c.tick, e);
 }
@@ -121,15 +126,11 @@ Reject validate(const Claim& c, const Edge& e) {
 Reject validate(const Bid& b, const Edge& e) {
   if (Reject r = id_role(b.uav_id, Role::Mission, e); r != Reject::Ok) return r;
   ROUNDUP_CHECK(is_finite(b.price), Reject::NotFinite);
-  if (b.cluster_key != -1)
-    if (Reject r = id_role(b.cluster_key, Role::Target, e); r != Reject::Ok) return r;
-  ROUNDUP_CHECK(b.slot >= -1 && b.slot < 256, Reject::OutOfRange);
+  if (Reject r = slot_ref(b.cluster_key, b.slot, e); r != Reject::Ok) return r;
   ROUNDUP_CHECK(b.prices.size() <= 256, Reject::Oversized);
   for (const auto& sp : b.prices) {
     ROUNDUP_CHECK(is_finite(sp.price), Reject::NotFinite);
-    if (sp.cluster_key != -1)
-      if (Reject r = id_role(sp.cluster_key, Role::Target, e); r != Reject::Ok) return r;
-    ROUNDUP_CHECK(sp.slot >= -1 && sp.slot < 256, Reject::OutOfRange);
+    if (Reject r = slot_ref(sp.cluster_key, sp.slot, e); r != Reject::Ok) return r;
   }
   return tick_window(b.tick, e);
 }
@@ -141,9 +142,7 @@ Reject claim_summary(const ClaimSummary& c, const Edge& e) {
   ROUNDUP_CHECK(is_finite(c.cost), Reject::NotFinite);
   if (c.target_id != -1)
     if (Reject r = id_role(c.target_id, Role::Target, e); r != Reject::Ok) return r;
-  if (c.cluster != -1)
-    if (Reject r = id_role(c.cluster, Role::Target, e); r != Reject::Ok) return r;
-  ROUNDUP_CHECK(c.slot >= -1 && c.slot < 256, Reject::OutOfRange);
+  if (Reject r = slot_ref(c.cluster, c.slot, e); r != Reject::Ok) return r;
   return Reject::Ok;
 }
 
@@ -173,9 +172,7 @@ Reject relayed(const Perception& p, const Edge& e) {
     ROUNDUP_CHECK(b.tick <= p.tick, Reject::FutureTick);
     ROUNDUP_CHECK(b.hops >= 0 && b.hops <= e.mission_count, Reject::OutOfRange);
     ROUNDUP_CHECK(is_finite(b.price), Reject::NotFinite);
-    if (b.cluster_key != -1)
-      if (Reject r = id_role(b.cluster_key, Role::Target, e); r != Reject::Ok) return r;
-    ROUNDUP_CHECK(b.slot >= -1 && b.slot < 256, Reject::OutOfRange);
+    if (Reject r = slot_ref(b.cluster_key, b.slot, e); r != Reject::Ok) return r;
   }
   return Reject::Ok;
 }

@@ -12,7 +12,6 @@
 #include <map>
 #include <thread>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
@@ -22,6 +21,7 @@
 #include "roundup/dds/node.hpp"
 #include "roundup/world/report.hpp"
 #include "roundup/world/world.hpp"
+#include "tap.hpp"
 #include "tools.hpp"
 
 namespace roundup::tools {
@@ -164,11 +164,8 @@ int run_replay(const ReplayOptions& opt, const std::atomic<bool>& stop) {
   // the caller deletes it), and the writer it goes out on: sensor frames go
   // into their UAV's partition, as the world writes them.
   const auto deserialized = [](const auto& e, fdds::TypeSupport& ts) -> void* {
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(e.cdr.size()));
-    std::copy(e.cdr.begin(), e.cdr.end(), payload.data);
-    payload.length = static_cast<uint32_t>(e.cdr.size());
     void* sample = ts.create_data();
-    if (ts->deserialize(&payload, sample)) return sample;
+    if (deserialize(ts, e.cdr, sample)) return sample;
     ts.delete_data(sample);
     return nullptr;
   };

@@ -1,5 +1,6 @@
 #include "tap.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <sstream>
@@ -65,6 +66,13 @@ std::vector<uint8_t> serialize(fdds::TypeSupport& ts, const void* sample) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(size);
   if (!ts->serialize(p, &payload)) throw std::runtime_error("cannot serialize a sample of " + ts.get_type_name());
   return std::vector<uint8_t>(payload.data, payload.data + payload.length);
+}
+
+bool deserialize(fdds::TypeSupport& ts, const std::vector<uint8_t>& cdr, void* sample) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(cdr.size()));
+  std::copy(cdr.begin(), cdr.end(), payload.data);
+  payload.length = static_cast<uint32_t>(cdr.size());
+  return ts->deserialize(&payload, sample);
 }
 
 Tap::Tap(int domain, const std::string& name) {

@@ -47,6 +47,9 @@ struct EndpointInfo {
 
 /// Serialized size and bytes (CDR with its encapsulation header) of samples.
 std::vector<uint8_t> serialize(fdds::TypeSupport& ts, const void* sample);
+/// The other way: `cdr` (as serialize gives it) into `sample`; false if it
+/// does not deserialize.
+bool deserialize(fdds::TypeSupport& ts, const std::vector<uint8_t>& cdr, void* sample);
 
 class Tap : public fdds::DomainParticipantListener {
  public:

@@ -93,11 +93,8 @@ TEST(Cdr, ASerializedSampleDeserializesToTheSameSample) {
   c.slot_position().x(12.5);
   const std::vector<uint8_t> bytes = serialize(ts, &c);
   ASSERT_GT(bytes.size(), 4u);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<uint32_t>(bytes.size());
   msg::Claim back;
-  ASSERT_TRUE(ts->deserialize(&payload, &back));
+  ASSERT_TRUE(deserialize(ts, bytes, &back));
   EXPECT_EQ(sample_to_json(dds::TopicKind::Claim, &back), sample_to_json(dds::TopicKind::Claim, &c));
 }
 
@@ -114,11 +111,8 @@ TEST(Cdr, APerceptionCarriesItsRelayLists) {
   const msg::Perception m = dds::to_msg(p);
   fdds::TypeSupport ts = dds::make_type_support(dds::TopicKind::Perception);
   const std::vector<uint8_t> bytes = serialize(ts, &m);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<uint32_t>(bytes.size());
   msg::Perception back_msg;
-  ASSERT_TRUE(ts->deserialize(&payload, &back_msg));
+  ASSERT_TRUE(deserialize(ts, bytes, &back_msg));
   const Perception back = dds::from_msg(back_msg);
   ASSERT_EQ(back.relayed_uavs.size(), 1u);
   EXPECT_EQ(back.relayed_uavs[0].hops, 1);
@@ -149,11 +143,8 @@ TEST(Cdr, APerceptionCarriesItsClaimInShort) {
   const msg::Perception m = dds::to_msg(p);
   fdds::TypeSupport ts = dds::make_type_support(dds::TopicKind::Perception);
   const std::vector<uint8_t> bytes = serialize(ts, &m);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<uint32_t>(bytes.size());
   msg::Perception back_msg;
-  ASSERT_TRUE(ts->deserialize(&payload, &back_msg));
+  ASSERT_TRUE(deserialize(ts, bytes, &back_msg));
   const Perception back = dds::from_msg(back_msg);
   EXPECT_EQ(back.claim.version, 7u);
   EXPECT_EQ(back.claim.input_digest, 0x1234567890abcdefULL);

@@ -6,7 +6,8 @@
 Copies the figures (PNG and SVG) into DOCS/figures/, and writes DOCS/results.md:
 the paper's claims next to what the study measured (aggregated per escape
 mode from OUT/main/results.csv), the full table of the 12 scenarios x methods,
-the smoothing question, the robustness rows and the figures. Numbers come
+the smoothing question, the robustness rows, the limited-radio rows (with a
+chart of success against the comm range) and the figures. Numbers come
 from the CSV files only; the prose around them states how to read them.
 """
 import argparse
@@ -253,6 +254,122 @@ def figures_section(w, study):
     return missing
 
 
+RANGES = ("30", "50", "80", "inf")  # m; "inf" = unlimited (uav.comm_range 0)
+RADIO_METHODS = ("hungarian", "auction")
+
+
+def radio_cell(variant):
+    """(range, loss %) of a radio variant name such as range-50-loss-20."""
+    parts = variant.split("-")
+    return parts[1], (int(parts[3]) if len(parts) > 3 else 0)
+
+
+def radio_cells(main_rows, radio_rows):
+    """(range, loss %, method) -> rows; the unlimited lossless cell is the main rows'."""
+    cells = collections.defaultdict(list)
+    for r in main_rows:
+        if r["method"] in RADIO_METHODS:
+            cells[("inf", 0, r["method"])].append(r)
+    for r in radio_rows:
+        cells[(*radio_cell(r["variant"]), r["method"])].append(r)
+    return cells
+
+
+def goal_line(cells):
+    """Our goal at 50 m: hungarian >= 90 % in every scenario with no collision."""
+    rows = cells[("50", 0, "hungarian")]
+    scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
+    bad = []
+    for s in scenarios:
+        k, n, _ = rate([r for r in rows if r["scenario"] == s])
+        c = sum(collided(r) for r in rows if r["scenario"] == s)
+        if k < 0.9 * n or c:
+            bad.append(f"{s} ({100 * k / n:.0f} %" + (f", {c} run{'s' if c > 1 else ''} with a collision)" if c
+                                                        else ")"))
+    head = ("- Goal: with `uav.comm_range=50`, hungarian succeeds in at least 90 % of the runs of every scenario "
+            "with no collision.")
+    if not bad:
+        return f"{head} Met in all {len(scenarios)} scenarios."
+    return f"{head} Met in {len(scenarios) - len(bad)} of {len(scenarios)}; not in " + ", ".join(bad) + "."
+
+
+def radio_chart(cells, path):
+    """Success (all 12 scenarios) against the comm range, a line per method and loss, Wilson bars; SVG."""
+    width, height, left, bottom, top = 760, 400, 60, 50, 60
+    x = {r: left + 40 + i * (width - left - 80) / (len(RANGES) - 1) for i, r in enumerate(RANGES)}
+    def y(p):
+        return top + (1 - p) * (height - top - bottom)
+    svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" '
+           'font-size="12">', f'<rect width="{width}" height="{height}" fill="white"/>']
+    for p in (0, 0.25, 0.5, 0.75, 1):
+        svg.append(f'<line x1="{left}" x2="{width - 20}" y1="{y(p):.1f}" y2="{y(p):.1f}" stroke="#ddd"/>'
+                   f'<text x="{left - 8}" y="{y(p) + 4:.1f}" text-anchor="end">{100 * p:.0f} %</text>')
+    for r in RANGES:
+        label = "unlimited" if r == "inf" else f"{r} m"
+        svg.append(f'<text x="{x[r]:.1f}" y="{height - bottom + 20}" text-anchor="middle">{label}</text>')
+    svg.append(f'<text x="{(left + width) / 2:.0f}" y="{height - 8}" text-anchor="middle">uav.comm_range</text>')
+    svg.append(f'<text x="{left}" y="14">success, all 12 scenarios (Wilson 95 % bars)</text>')
+    styles = {("hungarian", 0): ("#1f77b4", ""), ("hungarian", 20): ("#1f77b4", "6 4"),
+              ("auction", 0): ("#d62728", ""), ("auction", 20): ("#d62728", "6 4")}
+    for i, ((meth, loss), (colour, dash)) in enumerate(styles.items()):
+        pts = []
+        for r in RANGES:
+            rows = cells.get((r, loss, meth), [])
+            if not rows:
+                continue
+            k, n, _ = rate(rows)
+            lo, hi = wilson(k, n)
+            xi = x[r] + (i - 1.5) * 4  # the series side by side, so equal values stay apart
+            pts.append(f"{xi:.1f},{y(k / n):.1f}")
+            svg.append(f'<line x1="{xi:.1f}" x2="{xi:.1f}" y1="{y(lo):.1f}" y2="{y(hi):.1f}" stroke="{colour}"/>')
+        if pts:
+            svg.append(f'<polyline points="{" ".join(pts)}" fill="none" stroke="{colour}" stroke-width="2" '
+                       f'stroke-dasharray="{dash}"/>')
+        x0 = left + 10 + i * 170  # its legend entry
+        svg.append(f'<line x1="{x0}" x2="{x0 + 30}" y1="{top - 26}" y2="{top - 26}" stroke="{colour}" '
+                   f'stroke-width="2" stroke-dasharray="{dash}"/>'
+                   f'<text x="{x0 + 36}" y="{top - 22}">{meth}, loss {loss} %</text>')
+    svg.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(svg) + "\n")
+
+
+def radio_section(w, study, main_rows, fig_dir):
+    """Success against the comm range and the loss, for hungarian and auction (unlimited lossless: main rows)."""
+    w("## Limited radio (relay)\n")
+    path = os.path.join(study, "radio", "results.csv")
+    if not os.path.exists(path):
+        w("*The limited-radio rows were not run: radio/results.csv is missing from the study folder.*\n")
+        return
+    cells = radio_cells(main_rows, read(path))
+    rseeds = sorted({int(r["seed"]) for r in read(path)})
+    w(f"`uav.comm_range` 80, 50 and 30 m and unlimited, `uav.comm_loss` 0 and 20 %, {len(rseeds)} seeds per cell "
+      "(the unlimited lossless cell is the main rows'). A UAV hears the peers within range, each message lost "
+      "with the loss probability, and relays what it knows one hop per tick (docs/design.md \"Fusion\").\n")
+    w("| range | loss | method | " + " | ".join(MODES) + " | all 12 scenarios | runs with a collision |")
+    w("|---|---:|---|" + "---|" * len(MODES) + "---|---:|")
+    for r in reversed(RANGES):
+        for loss in (0, 20):
+            for meth in RADIO_METHODS:
+                rows = cells.get((r, loss, meth), [])
+                if not rows:
+                    continue
+                per = [rate([x for x in rows if x["scenario"].startswith(m)])[2] for m in MODES]
+                label = "unlimited" if r == "inf" else f"{r} m"
+                w(f"| {label} | {loss} % | {meth} | " + " | ".join(per) +
+                  f" | {rate(rows)[2]} | {sum(collided(x) for x in rows)} |")
+    w("")
+    w(goal_line(cells))
+    k30, n30, r30 = rate(cells[("30", 0, "hungarian")])
+    w(f"- At 30 m hungarian succeeds in {r30} of its runs ({k30} of {n30}).")
+    w("")
+    radio_chart(cells, os.path.join(fig_dir, "success-radio.svg"))
+    w("![success against the comm range](figures/success-radio.svg)\n")
+    w("<details><summary>per scenario</summary>\n")
+    w(table_body(os.path.join(study, "radio", "results.md")))
+    w("\n</details>\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("study")
@@ -277,6 +394,7 @@ def main():
     tables_section(w, a.study, robust_rows)
     fig_dir = os.path.join(a.docs, "figures")
     copy_figures(a.study, fig_dir)
+    radio_section(w, a.study, main_rows, fig_dir)
     missing = figures_section(w, a.study)
     with open(os.path.join(a.docs, "results.md"), "w") as f:
         f.write("\n".join(out) + "\n")

@@ -41,6 +41,26 @@ def write_part(study, part, rows):
         f.write(f"# {part}\n\n| scenario | method | runs |\n|---|---|---|\n| {rows[0]['scenario']} | x | 1 |\n")
 
 
+RADIO_VARIANTS = ("range-inf-loss-20", "range-80", "range-80-loss-20", "range-50", "range-50-loss-20", "range-30",
+                  "range-30-loss-20")
+
+
+def make_radio(study, fails_at_50=None):
+    """10 seeds per cell: every run succeeds except, at range-50 for
+    hungarian, `fails_at_50` (scenario -> (failures, collision runs)); at
+    range-30 hungarian succeeds in the first 4 seeds of each scenario."""
+    rows = []
+    for v in RADIO_VARIANTS:
+        for s in SCENARIOS:
+            fails, colls = (fails_at_50 or {}).get(s, (0, 0)) if v == "range-50" else (0, 0)
+            for seed in range(1, 11):
+                for meth in ("hungarian", "auction"):
+                    bad = meth == "hungarian" and (seed <= fails or (v == "range-30" and seed > 4))
+                    coll = 1 if bad and v == "range-50" and seed <= colls else 0
+                    rows.append(row(s, meth, seed, not bad, collisions=coll, variant=v))
+    write_part(study, "radio", rows)
+
+
 def make_study(study, failing=None):
     """20 seeds: hungarian succeeds everywhere in 10 s except `failing`
     (scenario -> (failures, collision runs among them)); greedy succeeds in
@@ -71,11 +91,14 @@ def add_figures(study, scenarios):
         f.write("chart\n")
 
 
-def generate(failing=None, figures=(), docs=None):
-    """The page, and what the generator printed on stderr (into `docs`, a fresh folder unless given)."""
+def generate(failing=None, figures=(), docs=None, radio=None):
+    """The page, and what the generator printed on stderr (into `docs`, a fresh folder unless given);
+    `radio`: the range-50 failures of make_radio, or None for a study without the radio rows."""
     with tempfile.TemporaryDirectory() as tmp:
         study, docs = os.path.join(tmp, "study"), docs or os.path.join(tmp, "docs")
         make_study(study, failing)
+        if radio is not None:
+            make_radio(study, radio)
         if figures:
             add_figures(study, figures)
         done = subprocess.run([sys.executable, GENERATOR, study, "--docs", docs], check=True, capture_output=True,
@@ -86,6 +109,8 @@ def generate(failing=None, figures=(), docs=None):
             for name in ("trajectories", "snapshots"):
                 for ext in ("svg", "png"):
                     assert os.path.exists(os.path.join(docs, "figures", f"{s}-{name}.{ext}")), (s, name, ext)
+        chart = os.path.join(docs, "figures", "success-radio.svg")
+        assert os.path.exists(chart) == (radio is not None), chart
         return page, done.stderr
 
 
@@ -142,6 +167,28 @@ class ResultsPage(unittest.TestCase):
             self.assertTrue(os.path.exists(os.path.join(docs, "figures", "dispersed-free-trajectories.png")))
             self.assertNotIn("figures/dispersed-free-trajectories.png", page)
             self.assertIn("24 figures missing", err)
+
+    def test_radio_rows_worked_out_by_hand(self):
+        page, _ = generate(radio={"dispersed-mixed": (2, 1)})
+        # range-30 hungarian: 4 of 10 per scenario, 48 of 120 = 40 % (Wilson 31.7-48.9)
+        self.assertIn("- At 30 m hungarian succeeds in 40.0 % (31.7–48.9) of its runs (48 of 120).", page)
+        # per escape mode 16 of 40 (Wilson 26.3-55.4)
+        self.assertIn("| 30 m | 0 % | hungarian | 40.0 % (26.3–55.4) | 40.0 % (26.3–55.4) | 40.0 % (26.3–55.4) | "
+                      "40.0 % (31.7–48.9) | 0 |", page)
+        # the unlimited lossless cell is the main rows' (20 seeds, all succeed)
+        self.assertIn("| unlimited | 0 % | hungarian | 100.0 % (95.4–100.0) |", page)
+        self.assertIn("| unlimited | 20 % | auction | 100.0 % (91.2–100.0) |", page)  # 40 of 40 per mode
+        # range-50: dispersed-mixed 8 of 10, one with a collision
+        self.assertIn("Met in 11 of 12; not in dispersed-mixed (80 %, 1 run with a collision).", page)
+        self.assertIn("| 50 m | 0 % | hungarian | 95.0 % (83.5–98.6) |", page)
+        self.assertIn("![success against the comm range](figures/success-radio.svg)", page)
+
+    def test_radio_goal_met_and_rows_missing(self):
+        page, _ = generate(radio={"group-free": (1, 0)})  # 90 %: still met
+        self.assertIn("Met in all 12 scenarios.", page)
+        bare, _ = generate()
+        self.assertIn("*The limited-radio rows were not run: radio/results.csv is missing from the study folder.*",
+                      bare)
 
 
 if __name__ == "__main__":

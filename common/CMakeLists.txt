@@ -23,6 +23,8 @@ add_library(roundup_dds STATIC
   dds/src/topic_qos.cpp
   dds/src/uav_id_filter.cpp
   dds/src/fastdds_fixes.cpp
+  dds/src/fastdds_heartbeat_fix.cpp
+  dds/src/fastdds_announce_fix.cpp
   dds/src/convert.cpp
   dds/src/logging.cpp
   dds/src/process.cpp

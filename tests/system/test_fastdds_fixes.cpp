@@ -65,6 +65,10 @@ int write_and_take(fdds::DataWriter* w, fdds::DataReader* r, int n) {
 
 TEST(FastddsFixes, TheLibraryCallsTheRaceFreeLeaseCheck) { EXPECT_TRUE(roundup::dds::lease_check_fix_active()); }
 
+TEST(FastddsFixes, TheLibraryCallsThePerReaderHeartbeat) { EXPECT_TRUE(roundup::dds::heartbeat_fix_active()); }
+
+TEST(FastddsFixes, TheLibraryCallsTheNewcomerOnlyAnnouncement) { EXPECT_TRUE(roundup::dds::announce_fix_active()); }
+
 // Without the fix this aborts the test process (SIGABRT on the assert in
 // PDP.cpp) in about one run in three: ten participants with a 20 ms lease,
 // so every peer's lease timer fires fifty times a second, leave together,

@@ -75,18 +75,22 @@ void PDP::check_remote_participant_liveliness(ParticipantProxyData* remote) {
 
 namespace roundup::dds {
 
-bool lease_check_fix_active() {
-#ifdef ROUNDUP_FIX_LEASE_CHECK
+bool resolves_here(const char* symbol, const void* code_here) {
   // The library calls the function through the global symbol lookup; ask the
-  // dynamic linker where that lookup lands: in the object that holds this
-  // file's code (the executable), or in libfastrtps.
-  void* resolved = dlsym(
-      RTLD_DEFAULT, "_ZN8eprosima8fastrtps4rtps3PDP35check_remote_participant_livelinessEPNS1_20ParticipantProxyDataE");
+  // dynamic linker where that lookup lands: in the object that holds
+  // `code_here` (the executable), or in libfastrtps.
+  void* resolved = dlsym(RTLD_DEFAULT, symbol);
   Dl_info where_resolved{}, where_this{};
-  if (resolved == nullptr || dladdr(resolved, &where_resolved) == 0 ||
-      dladdr(reinterpret_cast<void*>(&lease_check_fix_active), &where_this) == 0)
+  if (resolved == nullptr || dladdr(resolved, &where_resolved) == 0 || dladdr(code_here, &where_this) == 0)
     return false;
   return where_resolved.dli_fbase == where_this.dli_fbase;
+}
+
+bool lease_check_fix_active() {
+#ifdef ROUNDUP_FIX_LEASE_CHECK
+  return resolves_here(
+      "_ZN8eprosima8fastrtps4rtps3PDP35check_remote_participant_livelinessEPNS1_20ParticipantProxyDataE",
+      reinterpret_cast<const void*>(&lease_check_fix_active));
 #else
   return false;
 #endif
@@ -99,6 +103,14 @@ bool warn_unless_lease_fix_active() {
       spdlog::warn(
           "the fix for Fast DDS 2.9.1's lease-check race is not in effect in this process "
           "(common/dds/src/fastdds_fixes.cpp); it may abort when a peer leaves");
+    if (!heartbeat_fix_active())
+      spdlog::warn(
+          "the fix for Fast DDS 2.9.1's heartbeats to every reader is not in effect in this process "
+          "(common/dds/src/fastdds_heartbeat_fix.cpp); start-up with many processes will be slow");
+    if (!announce_fix_active())
+      spdlog::warn(
+          "the fix for Fast DDS 2.9.1's announcements to every peer on each discovery is not in effect in this "
+          "process (common/dds/src/fastdds_announce_fix.cpp); start-up with many processes will be slow");
     return a;
   }();
   return active;

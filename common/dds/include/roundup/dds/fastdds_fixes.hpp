@@ -10,8 +10,22 @@ namespace roundup::dds {
 /// fastdds_fixes.cpp) instead of the library's own.
 bool lease_check_fix_active();
 
-/// lease_check_fix_active(), with a warning in the log (once per process)
-/// when it is false. Every process that creates a participant calls it
+/// True when this process's Fast DDS calls the project's replacement of
+/// StatefulWriter::send_heartbeat_to_all_readers, which heartbeats only the
+/// readers that have something unacknowledged (fastdds_heartbeat_fix.cpp).
+bool heartbeat_fix_active();
+
+/// True when this process's Fast DDS calls the project's replacement of
+/// StatelessWriter::unsent_changes_reset, which answers a newly discovered
+/// participant alone instead of every known one (fastdds_announce_fix.cpp).
+bool announce_fix_active();
+
+/// Whether the dynamic linker resolves `symbol` into the object (executable
+/// or library) that holds `code_here`.
+bool resolves_here(const char* symbol, const void* code_here);
+
+/// lease_check_fix_active() and heartbeat_fix_active(), with a warning in the log (once per process)
+/// when one is false; returns the first. Every process that creates a participant calls it
 /// (participant_qos() does), which also links the fix into the executable.
 bool warn_unless_lease_fix_active();
 

@@ -40,40 +40,48 @@ const std::vector<TopicKind>& all_topics() {
   return all;
 }
 
-fdds::TypeSupport make_type_support(TopicKind k) {
+namespace {
+
+fdds::TopicDataType* make_type(TopicKind k) {
   using namespace roundup::msg;
   switch (k) {
     case TopicKind::Scenario:
-      return fdds::TypeSupport(new ScenarioPubSubType());
+      return new ScenarioPubSubType();
     case TopicKind::Clock:
-      return fdds::TypeSupport(new ClockPubSubType());
+      return new ClockPubSubType();
     case TopicKind::Sensor:
-      return fdds::TypeSupport(new SensorFramePubSubType());
+      return new SensorFramePubSubType();
     case TopicKind::Command:
-      return fdds::TypeSupport(new CommandPubSubType());
-    case TopicKind::State: {
-      // roundup/state is for observers, other DDS implementations included:
-      // Cyclone DDS 0.10 rejects the TYPE_INFORMATION parameter Fast DDS
-      // 2.9.1 puts in its endpoint announcements as malformed and ignores
-      // the endpoint, so this topic's endpoints match by type name only
-      // (docs/operations.md "Interoperability").
-      auto* t = new StatePubSubType();
-      t->auto_fill_type_information(false);
-      t->auto_fill_type_object(false);
-      return fdds::TypeSupport(t);
-    }
+      return new CommandPubSubType();
+    case TopicKind::State:
+      return new StatePubSubType();
     case TopicKind::Perception:
-      return fdds::TypeSupport(new PerceptionPubSubType());
+      return new PerceptionPubSubType();
     case TopicKind::Claim:
-      return fdds::TypeSupport(new ClaimPubSubType());
+      return new ClaimPubSubType();
     case TopicKind::Bid:
-      return fdds::TypeSupport(new BidPubSubType());
+      return new BidPubSubType();
     case TopicKind::Event:
-      return fdds::TypeSupport(new EventPubSubType());
+      return new EventPubSubType();
     case TopicKind::Status:
-      return fdds::TypeSupport(new StatusPubSubType());
+      return new StatusPubSubType();
   }
   throw std::logic_error("unknown topic kind");
+}
+
+}  // namespace
+
+fdds::TypeSupport make_type_support(TopicKind k) {
+  // Endpoints match by type name, and their announcements carry neither
+  // the type information nor the type object: those were two thirds of
+  // each announcement (528 of 825 bytes), which every process sends to
+  // every other for each of its endpoints and parses on receipt; and
+  // Cyclone DDS 0.10 rejects Fast DDS 2.9.1's TYPE_INFORMATION as malformed
+  // and ignores the endpoint (docs/operations.md "Interoperability").
+  fdds::TopicDataType* t = make_type(k);
+  t->auto_fill_type_information(false);
+  t->auto_fill_type_object(false);
+  return fdds::TypeSupport(t);
 }
 
 TopicInfo topic_info(TopicKind k) {

@@ -20,6 +20,19 @@ namespace {
 
 std::atomic<bool> g_udp_only{false};  // use_udp_only()
 
+// UDPv4 with 4 MB socket buffers (the kernel's default is 208 KB; it caps a
+// request at net.core.rmem_max / wmem_max). With a hundred processes
+// starting on one host, their discovery datagrams came faster than the
+// receivers read them, and the kernel dropped over half of them for a full
+// buffer (docs/design.md "Start-up, loss and rejoin").
+std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> udp_transport() {
+  constexpr uint32_t kSocketBuffer = 4u << 20;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->receiveBufferSize = kSocketBuffer;
+  udp->sendBufferSize = kSocketBuffer;
+  return udp;
+}
+
 // The builtin transports (shared memory + UDPv4), with a larger shared-
 // memory segment. A killed peer's port never releases the buffers queued to
 // it (up to its 512-message queue); with the default 512 KB segment those
@@ -42,7 +55,7 @@ void apply_transports(fdds::DomainParticipantQos& pqos, const NodeOptions& opt) 
     shm->segment_size(opt.shm_segment_bytes);
     pqos.transport().user_transports.push_back(shm);
   }
-  pqos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  pqos.transport().user_transports.push_back(udp_transport());
 }
 
 }  // namespace

@@ -109,15 +109,17 @@ fdds::DataWriterQos writer_qos(TopicKind k, int max_uavs) {
     // without it, such as other vendors' tools, still match).
     //
     // The keep duration (after which an unacknowledged sample counts as
-    // acknowledged) is 5 s, not 1 s: Fast DDS 2.9.1 asserts
+    // acknowledged) is 30 s, not 1 s: Fast DDS 2.9.1 asserts
     // (StatefulWriter::unsent_change_added_to_history, `interval.count() >=
     // 0`; Debian builds keep asserts) that a write returns within the keep
-    // duration of its source timestamp, and a write to a just-killed peer's
+    // duration of its source timestamp. A write to a just-killed peer's
     // shared-memory port can wait out the port health check, 1 s by default
-    // per dead port: with 1 s, agents aborted now and then when the world
-    // was killed (docs/design.md "Topics and QoS").
+    // per dead port (with 1 s, agents aborted now and then when the world
+    // was killed), and with 131 processes on two cores an agent was once
+    // descheduled for more than 5 s within a write (docs/design.md "Topics
+    // and QoS"). Nothing waits for these acknowledgements.
     wqos.reliable_writer_qos().disable_positive_acks.enabled = true;
-    wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(5.0);
+    wqos.reliable_writer_qos().disable_positive_acks.duration = to_duration(30.0);
     wqos.reliable_writer_qos().disable_heartbeat_piggyback = true;
     // Transient-local writers (readers stay volatile, so nothing changes on
     // the wire: a volatile reader gets no history). Fast DDS 2.9.1 with

@@ -60,7 +60,7 @@ ScaleSettings scale_settings(int processes, double startup_timeout_given, double
                              double lease_given) {
   ScaleSettings s;
   s.lease_s = lease_given > 0 ? lease_given : std::max(1.5, 0.06 * processes);
-  s.startup_timeout_s = startup_timeout_given > 0 ? startup_timeout_given : std::max(30.0, 1.0 * processes);
+  s.startup_timeout_s = startup_timeout_given > 0 ? startup_timeout_given : std::max(30.0, 2.0 * processes);
   s.world_lost_wait_s = std::max(world_lost_wait_given, s.lease_s + 5.0);
   return s;
 }

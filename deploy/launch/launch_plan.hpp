@@ -26,7 +26,7 @@ struct ScaleSettings {
 };
 /// Lease `lease_given` if > 0 (ROUNDUP_DDS_LEASE_S), else 1.5 s up to 25
 /// processes and 0.06 s per process beyond (131: 7.9 s); start-up timeout
-/// `startup_timeout_given` if > 0, else 30 s or 1 s per process if more; the
+/// `startup_timeout_given` if > 0, else 30 s or 2 s per process if more; the
 /// world-lost wait at least the lease + 5 s.
 ScaleSettings scale_settings(int processes, double startup_timeout_given, double world_lost_wait_given,
                              double lease_given = 0);

@@ -74,7 +74,7 @@ TEST(LaunchPlan, ChildCommandLines) {
 }
 
 // The lease and the timeouts grow with the processes on the host: the
-// defaults up to 25 (lease) and 30 (start-up), then 0.06 s of lease and 1 s
+// defaults up to 25 (lease) and 15 (start-up), then 0.06 s of lease and 2 s
 // of start-up per process;
 // a start-up timeout given is kept; the world-lost wait outlasts the lease.
 TEST(LaunchPlan, LeaseAndTimeoutsScaleWithTheProcesses) {
@@ -85,7 +85,7 @@ TEST(LaunchPlan, LeaseAndTimeoutsScaleWithTheProcesses) {
   EXPECT_DOUBLE_EQ(scale_settings(25, 0, 10).lease_s, 1.5);
   const ScaleSettings big = scale_settings(131, 0, 10);
   EXPECT_NEAR(big.lease_s, 7.86, 1e-9);
-  EXPECT_DOUBLE_EQ(big.startup_timeout_s, 131.0);
+  EXPECT_DOUBLE_EQ(big.startup_timeout_s, 262.0);
   EXPECT_NEAR(big.world_lost_wait_s, 12.86, 1e-9);
   EXPECT_DOUBLE_EQ(scale_settings(131, 20, 30).startup_timeout_s, 20.0);
   EXPECT_DOUBLE_EQ(scale_settings(131, 20, 30).world_lost_wait_s, 30.0);

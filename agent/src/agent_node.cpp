@@ -211,6 +211,10 @@ class RunReport {
             k, peer, k - 1);
     if (out.peers_out_of_range > 0) ++out_of_range_ticks_;
   }
+  void on_peer_samples(std::size_t perceptions, std::size_t bids) {
+    perceptions_ += perceptions;
+    bids_ += bids;
+  }
   void log(const RejectLog& rejects, const Params& p) const {
     if (rejects.total() > 0) {
       spdlog::warn("rejected {} samples at the edge: {}", rejects.total(), rejects.text());
@@ -222,12 +226,16 @@ class RunReport {
     if (!compute_ms_.empty())
       spdlog::info("{} decisions, compute per tick p50 {:.3f} ms, p99 {:.3f} ms", compute_ms_.size(),
                    percentile(compute_ms_, 0.5), percentile(compute_ms_, 0.99));
+    // deploy/bench-scale.sh adds these up over the agents (deliveries per tick).
+    spdlog::info("peer samples received: {} perceptions, {} bids", perceptions_, bids_);
   }
 
  private:
   std::vector<double> compute_ms_;
   std::set<int> warned_disagree_;
   int64_t out_of_range_ticks_ = 0;
+  std::size_t perceptions_ = 0;  // peer samples taken, accepted or not (own included)
+  std::size_t bids_ = 0;
 };
 
 /// The run loop of one mission UAV after it joined: take the samples,
@@ -341,16 +349,18 @@ class AgentLoop {
       const int id = m.uav_id;
       return dds::Checked<Perception>{std::move(m), r, id, dds::uav_participant(id)};
     };
-    dds::take_checked<msg::Perception>(ep_.perception_r, node_, rejects_, "perception", check_perception,
-                                       [&](Perception m, const auto&) { inbox_.put(m); });
+    const std::size_t perceptions =
+        dds::take_checked<msg::Perception>(ep_.perception_r, node_, rejects_, "perception", check_perception,
+                                           [&](Perception m, const auto&) { inbox_.put(m); });
     const auto check_bid = [&](const msg::Bid& raw) {
       Bid m = dds::from_msg(raw);
       const Reject r = validate(m, edge_);
       const int id = m.uav_id;
       return dds::Checked<Bid>{std::move(m), r, id, dds::uav_participant(id)};
     };
-    dds::take_checked<msg::Bid>(ep_.bid_r, node_, rejects_, "bid", check_bid,
-                                [&](Bid m, const auto&) { inbox_.put(m); });
+    const std::size_t bids = dds::take_checked<msg::Bid>(ep_.bid_r, node_, rejects_, "bid", check_bid,
+                                                         [&](Bid m, const auto&) { inbox_.put(m); });
+    report_.on_peer_samples(perceptions, bids);
   }
 
   /// Decides on the oldest pending frame if its clock and its peers'

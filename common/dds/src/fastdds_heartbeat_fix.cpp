@@ -41,17 +41,17 @@
 #define ROUNDUP_FIX_HEARTBEATS 1
 #include <fastdds/rtps/history/WriterHistory.h>
 #include <fastdds/rtps/messages/RTPSMessageGroup.h>
-#include <fastdds/rtps/writer/LocatorSelectorSender.hpp>
 #include <fastdds/rtps/writer/ReaderProxy.h>
 #include <fastdds/rtps/writer/StatefulWriter.h>
+#include <fastdds/rtps/writer/LocatorSelectorSender.hpp>
 
 namespace eprosima::fastrtps::rtps {
 
 // Called by deliver_sample_to_network after each sample added to the group,
 // whose destination is `locator_selector`, the readers the sample goes to.
 void StatefulWriter::send_heartbeat_piggyback_nts_(RTPSMessageGroup& message_group,
-                                                    LocatorSelectorSender& locator_selector,
-                                                    uint32_t& last_bytes_processed) {
+                                                   LocatorSelectorSender& locator_selector,
+                                                   uint32_t& last_bytes_processed) {
   if (disable_heartbeat_piggyback_) return;
   bool due = mp_history->isFull() || next_all_acked_notify_sequence_ < get_seq_num_min();
   if (!due) {

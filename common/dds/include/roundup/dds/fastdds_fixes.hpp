@@ -24,9 +24,11 @@ bool announce_fix_active();
 /// or library) that holds `code_here`.
 bool resolves_here(const char* symbol, const void* code_here);
 
-/// lease_check_fix_active() and heartbeat_fix_active(), with a warning in the log (once per process)
-/// when one is false; returns the first. Every process that creates a participant calls it
-/// (participant_qos() does), which also links the fix into the executable.
+/// lease_check_fix_active(), heartbeat_fix_active() and
+/// announce_fix_active(), with a warning in the log (once per process) for
+/// each that is false; returns the first. Every process that creates a
+/// participant calls it (participant_qos() does), which also links the fixes
+/// into the executable.
 bool warn_unless_lease_fix_active();
 
 }  // namespace roundup::dds

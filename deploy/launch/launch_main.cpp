@@ -76,7 +76,8 @@ void add_fault_options(CLI::App& app, LaunchOptions& opt, Cli& cli) {
 
 void add_child_options(CLI::App& app, LaunchOptions& opt) {
   app.add_option("--transport", opt.transport,
-                 "DDS transport of every process: shm (shared memory + UDP, default) or udp (UDP only)")
+                 "DDS transport of every process: shm (shared memory + UDP, the default up to 100 processes) "
+                 "or udp (UDP only, the default beyond)")
       ->check(CLI::IsMember({"shm", "udp"}));
   app.add_option("--sched", opt.sched,
                  "scheduling policy of the processes: batch (SCHED_BATCH, default: a process woken by a sample "

@@ -65,6 +65,11 @@ ScaleSettings scale_settings(int processes, double startup_timeout_given, double
   return s;
 }
 
+std::string transport_for(int processes, const std::string& given) {
+  if (!given.empty()) return given;
+  return processes > kSharedMemoryMaxProcesses ? "udp" : "shm";
+}
+
 std::vector<Child> child_commands(const LaunchOptions& opt, const RunPlan& plan) {
   std::vector<Child> children;
   const std::string dom = std::to_string(opt.domain);
@@ -184,8 +189,9 @@ std::optional<int> plan_launch(const LaunchOptions& opt, RunPlan& plan) {
       return kLaunchBadInput;
     }
   }
-  plan.scale =
-      scale_settings(1 + plan.p.uav.count + plan.p.target.count, opt.startup_timeout, opt.world_lost_wait, user_lease);
+  const int processes = 1 + plan.p.uav.count + plan.p.target.count;
+  plan.scale = scale_settings(processes, opt.startup_timeout, opt.world_lost_wait, user_lease);
+  plan.transport = transport_for(processes, opt.transport);
   plan.children = child_commands(opt, plan);
   return std::nullopt;
 }

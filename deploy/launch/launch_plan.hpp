@@ -31,6 +31,13 @@ struct ScaleSettings {
 ScaleSettings scale_settings(int processes, double startup_timeout_given, double world_lost_wait_given,
                              double lease_given = 0);
 
+/// The transport `given` (--transport), or if none: shared memory + UDP up to
+/// kSharedMemoryMaxProcesses processes on the host, UDP alone beyond (Fast
+/// DDS 2.9.1's shared-memory transport aborted processes of a 131-process
+/// start-up on a lock timeout, docs/design.md "At scale").
+constexpr int kSharedMemoryMaxProcesses = 100;
+std::string transport_for(int processes, const std::string& given);
+
 struct RunPlan {
   Params p;                   ///< the scenario with every override applied
   std::vector<Fault> faults;  ///< --kill/--term/... and --chaos, checked, by time
@@ -41,6 +48,7 @@ struct RunPlan {
   int ds_port = 0;
   std::vector<Child> children;  ///< world, mission UAVs, targets: not started yet
   ScaleSettings scale;          ///< lease and timeouts for this many processes
+  std::string transport;        ///< shm | udp, from transport_for()
 };
 
 /// The --set overrides, then --seed, --method and --clock as overrides.

@@ -36,9 +36,16 @@ void clean_earlier_run(int domain) {
 
 void request_stop() { g_stop.store(true); }
 
-int launch(const LaunchOptions& opt) {
+int launch(const LaunchOptions& given) {
   RunPlan plan;
-  if (const auto code = plan_launch(opt, plan)) return *code;
+  if (const auto code = plan_launch(given, plan)) return *code;
+  LaunchOptions opt = given;  // with the transport chosen, for the run and its report
+  opt.transport = plan.transport;
+  if (given.transport.empty() && opt.transport == "udp")
+    std::cerr << "roundup-launch: " << plan.children.size() << " DDS processes on this host, so UDP only (over "
+              << kSharedMemoryMaxProcesses
+              << " processes Fast DDS's shared memory aborts; --transport shm to "
+                 "try it)\n";
   set_lease(plan);
   clean_earlier_run(opt.domain);
   DiscoveryServer server;

@@ -41,9 +41,9 @@ struct LaunchOptions {
   /// (participant lease) and exit by themselves (their --world-lost-exit)
   /// before the launcher stops them.
   double world_lost_wait = 10.0;
-  std::string transport = "shm";  ///< shm (shared memory + UDP, Fast DDS's default) | udp
-  std::string sched = "batch";    ///< Linux scheduling policy of the children: batch (SCHED_BATCH) | normal
-  bool plan_only = false;         ///< --plan: print the checked fault plan, spawn nothing
+  std::string transport;        ///< shm (shared memory + UDP) | udp | "": shm, udp past 100 processes
+  std::string sched = "batch";  ///< Linux scheduling policy of the children: batch (SCHED_BATCH) | normal
+  bool plan_only = false;       ///< --plan: print the checked fault plan, spawn nothing
   /// IP:PORT of a Fast DDS discovery server the launcher starts itself
   /// (fast-discovery-server -i 0) and makes every process a client of
   /// (ROS_DISCOVERY_SERVER); "" = the discovery of the profile (multicast).

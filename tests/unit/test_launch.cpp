@@ -77,6 +77,15 @@ TEST(LaunchPlan, ChildCommandLines) {
 // defaults up to 25 (lease) and 15 (start-up), then 0.06 s of lease and 2 s
 // of start-up per process;
 // a start-up timeout given is kept; the world-lost wait outlasts the lease.
+// Shared memory up to 100 processes, UDP beyond, unless --transport says.
+TEST(LaunchPlan, TransportIsUdpBeyondAHundredProcessesUnlessGiven) {
+  EXPECT_EQ(transport_for(13, ""), "shm");
+  EXPECT_EQ(transport_for(100, ""), "shm");
+  EXPECT_EQ(transport_for(101, ""), "udp");
+  EXPECT_EQ(transport_for(131, "shm"), "shm");
+  EXPECT_EQ(transport_for(13, "udp"), "udp");
+}
+
 TEST(LaunchPlan, LeaseAndTimeoutsScaleWithTheProcesses) {
   const ScaleSettings small = scale_settings(13, 0, 10);
   EXPECT_DOUBLE_EQ(small.lease_s, 1.5);

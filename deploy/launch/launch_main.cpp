@@ -40,8 +40,8 @@ void add_run_options(CLI::App& app, LaunchOptions& opt, Cli& cli) {
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
   app.add_option("--set", opt.overrides, "override a parameter: KEY=VALUE, KEY a dotted YAML path (repeatable)");
   app.add_option("--startup-timeout", opt.startup_timeout,
-                 "seconds for every process to discover its peers (default 30, or 1 per process when there are "
-                 "more than 30)")
+                 "seconds for every process to discover its peers (default 30, or 2 per process when there are "
+                 "more than 15)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--bench", opt.bench, "print ticks/s, discovery time, CPU and peak memory per process");
   app.add_flag("--quiet", opt.quiet, "no progress line");

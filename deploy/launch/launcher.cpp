@@ -41,16 +41,11 @@ int launch(const LaunchOptions& given) {
   if (const auto code = plan_launch(given, plan)) return *code;
   LaunchOptions opt = given;  // with the transport chosen, for the run and its report
   opt.transport = plan.transport;
-  if (given.transport.empty() && opt.transport == "udp")
-    std::cerr << "roundup-launch: " << plan.children.size() << " DDS processes on this host, so UDP only (over "
-              << kSharedMemoryMaxProcesses
-              << " processes Fast DDS's shared memory aborts; --transport shm to "
-                 "try it)\n";
   set_lease(plan);
   clean_earlier_run(opt.domain);
   DiscoveryServer server;
   if (const auto code = server.start(plan, opt.sched == "batch")) return *code;
-  set_transport(opt.transport);
+  set_transport(plan, given.transport.empty());
   std::unique_ptr<RunObserver> observer;
   try {
     observer = std::make_unique<RunObserver>(opt.domain, !plan.faults.empty());

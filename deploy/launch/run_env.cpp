@@ -68,8 +68,12 @@ void set_lease(const RunPlan& plan) {
 
 // Every process of the run reads it (common/dds/src/participant.cpp).
 
-void set_transport(const std::string& transport) {
-  if (transport == "udp")
+void set_transport(const RunPlan& plan, bool chosen) {
+  if (chosen && plan.transport == "udp")
+    std::cerr << "roundup-launch: " << plan.children.size() << " DDS processes on this host, so UDP only (over "
+              << kSharedMemoryMaxProcesses
+              << " processes Fast DDS's shared memory aborts; --transport shm to try it)\n";
+  if (plan.transport == "udp")
     setenv("ROUNDUP_DDS_TRANSPORT", "udp", 1);
   else
     unsetenv("ROUNDUP_DDS_TRANSPORT");

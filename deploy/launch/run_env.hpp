@@ -30,7 +30,8 @@ class DiscoveryServer {
 /// (plan_launch read it), and said on stderr, when it is not the default.
 void set_lease(const RunPlan& plan);
 
-/// ROUNDUP_DDS_TRANSPORT for --transport (shm: unset, Fast DDS's default).
-void set_transport(const std::string& transport);
+/// ROUNDUP_DDS_TRANSPORT for plan.transport (shm: unset, Fast DDS's
+/// default), said on stderr when the launcher `chosen` UDP for the roster.
+void set_transport(const RunPlan& plan, bool chosen);
 
 }  // namespace roundup::launch
